@@ -15,6 +15,9 @@ option(SLSDEM_BUILD_TESTS "Build the tests" ON)
 option(SLSDEM_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# Nothing reads errno after a math call; without this, sqrt in a loop keeps a
+# scalar error path and the contact loops do not vectorise.
+add_compile_options(-fno-math-errno)
 add_compile_definitions(_POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700)
 if(SLSDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -24,6 +24,14 @@ static double now(void) {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
+/* CPU seconds of the process: on a shared machine the wall clock also counts
+ * the time other jobs held the core; CPU time does not (cache sharing remains). */
+static double cpu_now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 static int cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -61,15 +69,15 @@ static void throughput(long steps, int only_one) {
   printf("dynamics.dem kernel, PA12 d = 50 um, Hertz-Tsuji e = 0.5, friction 0.5, resting "
          "simple-cubic bed, dt = 0.01 t_c(1 m/s); %ld steps, median of 5\n",
          steps);
-  printf("%9s %8s | %14s %14s | %10s %10s %10s\n", "particles", "threads", "p-steps/s",
-         "per thread", "B/particle", "pairs/p", "builds");
+  printf("%9s %8s | %14s %14s %14s | %10s %10s %10s\n", "particles", "threads", "p-steps/s",
+         "per thread", "per CPU-s", "B/particle", "pairs/p", "builds");
   const int shapes[2][2] = {{20, 40}, {40, 40}};
   for (int s = 0; s < 2; s++) {
     for (int tc = 0; tc < 2; tc++) {
       int threads = tc == 0 ? 1 : threads_all;
       if (tc == 1 && threads_all == 1)
         continue;
-      double t[5];
+      double t[5], tc_cpu[5];
       size_t n = 0, bytes = 0;
       double pairs_per = 0;
       long long builds = 0;
@@ -84,25 +92,31 @@ static void throughput(long steps, int only_one) {
           printf("(%zu particles: dt = %.4e s)\n", a.n, dt);
         sd_dem_report rep_out;
         world_step(&w, dt, 0, &rep_out); /* first build outside the timing */
-        double t0 = now();
+        double t0 = now(), c0 = cpu_now();
         for (long k = 0; k < steps; k++)
           world_step(&w, dt, 0, &rep_out);
         t[rep] = now() - t0;
+        tc_cpu[rep] = cpu_now() - c0;
         n = w.p.set.n;
-        bytes = field_bytes(&w.p.set) * 1 +
+        /* fields, pair list and pair fields, the kernel's scratch rows (packed
+         * particle rows and force accumulators; per-pair slots only when
+         * threaded), the neighbour list's reference positions, radius, id */
+        bytes = field_bytes(&w.p.set) +
                 (field_bytes(&w.pairs.set) + sizeof(slsdem_pair) + 2 * sizeof(int64_t) +
-                 9 * sizeof(double)) *
+                 (threads > 1 ? 9 * sizeof(double) : 0)) *
                     w.pairs.set.n / n +
-                6 * sizeof(double) /* predicted velocities */ + 5 * sizeof(double) +
-                sizeof(int64_t) /* neighbour: last positions, radius, id */;
+                w.scratch.cap_particles * 24 * sizeof(double) / n +
+                w.scratch.cap_fk * 8 * sizeof(double) / n + 5 * sizeof(double) + sizeof(int64_t);
         pairs_per = (double)w.pairs.set.n / (double)n;
         builds = (long long)w.nb.builds;
         world_free(&w);
       }
       qsort(t, 5, sizeof *t, cmp);
+      qsort(tc_cpu, 5, sizeof *tc_cpu, cmp);
       double ps = (double)n * (double)steps / t[2];
-      printf("%9zu %8d | %14.3e %14.3e | %10zu %10.2f %10lld\n", n, threads, ps, ps / threads,
-             bytes, pairs_per, builds);
+      double pc = (double)n * (double)steps / tc_cpu[2];
+      printf("%9zu %8d | %14.3e %14.3e %14.3e | %10zu %10.2f %10lld\n", n, threads, ps,
+             ps / threads, pc, bytes, pairs_per, builds);
     }
   }
 }

@@ -6,6 +6,15 @@
 #include <slsdem/errors.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* no fused multiply-adds: the vectorised and scalar contact loops must give
+ * the same bits on every instruction set */
+#ifdef __clang__
+#pragma STDC FP_CONTRACT OFF
+#endif
 
 #define SD_PI 3.14159265358979323846
 
@@ -68,6 +77,7 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(s->pf);
   free(s->pe);
   free(s->vp);
+  free(s->fk);
   memset(s, 0, sizeof *s);
 }
 
@@ -85,32 +95,62 @@ static int grow(double **p, size_t *cap, size_t need, size_t per) {
   return 0;
 }
 
+/* Constants of one contact that depend only on the pair (R*, m*, materials),
+ * not on its state: taken out of the per-step work. */
+typedef struct contact_consts {
+  double kn; /* Hertz: 4/3 E* sqrt(R*) (F = kn delta^(3/2)); linear: k */
+  double cn; /* Hertz: alpha sqrt(m* kn) (times delta^(1/4)); linear: c */
+  double kt; /* Hertz: 8 G* sqrt(R*) (times sqrt(delta)); linear: kt */
+  double ct; /* Hertz: alpha sqrt(m* 8 G* sqrt(R*)) (times delta^(1/4)); linear: ct */
+  double mu; /* Coulomb friction */
+  double m_star, r_star;
+} contact_consts;
+
+static inline void contact_consts_set(const sd_dem_model *m, const sd_dem_coef *c, double r_star,
+                                      double m_star, contact_consts *k) {
+  k->mu = c->mu;
+  k->m_star = m_star;
+  k->r_star = r_star;
+  if (m->law == SD_DEM_HERTZ) {
+    double sr = sqrt(r_star);
+    k->kn = 4.0 / 3.0 * c->e_star * sr;
+    k->cn = c->alpha * sqrt(m_star * k->kn);
+    k->kt = 8.0 * c->g_star * sr; /* Mindlin: 8 G* a, a = sqrt(R* delta) */
+    k->ct = c->alpha * sqrt(m_star * k->kt);
+  } else {
+    k->kn = m->linear_k;
+    k->cn = m->linear_c;
+    k->kt = m->linear_kt_ratio * m->linear_k;
+    k->ct = m->linear_c * sqrt(m->linear_kt_ratio);
+  }
+}
+
 /* Normal and tangential force of one contact, in the frame of i. Inputs:
  * n (unit, from i to j), overlap, relative velocity of i's contact point with
- * respect to j's (vr), effective radius and mass, coefficients; history (may
- * be NULL) is advanced by the slip. Output: force on i (f), and the
- * normal magnitude. slip: relative displacement of the contact points over
- * the last step (history only). Returns the elastic energy stored. */
-static inline double contact_force(const sd_dem_model *m, const sd_dem_coef *c, double delta,
-                                   const double n[3], const double vr[3], double r_star,
-                                   double m_star, double *hist, const double slip[3], double f[3],
-                                   double *fn_out) {
+ * respect to j's (vr), the pair's constants; history (may be NULL) is
+ * advanced by the slip (relative displacement of the contact points over the
+ * last step). Output: force on i (f), the normal magnitude, and the elastic
+ * energy of the normal spring (e_normal). Returns the elastic energy stored
+ * (normal and tangential). */
+static inline double contact_force(const sd_dem_model *m, const contact_consts *k, double delta,
+                                   const double n[3], const double vr[3], double *hist,
+                                   const double slip[3], double f[3], double *fn_out,
+                                   double *e_normal) {
   double vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2]; /* = d(delta)/dt */
   double fn, kt, etat, energy;
   if (m->law == SD_DEM_HERTZ) {
-    double sd = sqrt(delta);
-    double k = 4.0 / 3.0 * c->e_star * sqrt(r_star);
-    double eta = c->alpha * sqrt(m_star * k * sd); /* alpha sqrt(m k) delta^(1/4) */
-    fn = k * delta * sd + eta * vn;
-    energy = 0.4 * k * delta * delta * sd;
-    kt = 8.0 * c->g_star * sqrt(r_star) * sd; /* Mindlin: 8 G* a, a = sqrt(R* delta) */
-    etat = c->alpha * sqrt(m_star * kt);
+    double sd = sqrt(delta), qd = sqrt(sd);
+    fn = k->kn * delta * sd + k->cn * qd * vn; /* alpha sqrt(m k) delta^(1/4) */
+    energy = 0.4 * k->kn * delta * delta * sd;
+    kt = k->kt * sd;
+    etat = k->ct * qd;
   } else {
-    fn = m->linear_k * delta + m->linear_c * vn;
-    energy = 0.5 * m->linear_k * delta * delta;
-    kt = m->linear_kt_ratio * m->linear_k;
-    etat = m->linear_c * sqrt(m->linear_kt_ratio);
+    fn = k->kn * delta + k->cn * vn;
+    energy = 0.5 * k->kn * delta * delta;
+    kt = k->kt;
+    etat = k->ct;
   }
+  *e_normal = energy;
   if (m->clamp && fn < 0.0)
     fn = 0.0;
   /* repulsion pushes i away from j: along -n */
@@ -145,7 +185,7 @@ static inline double contact_force(const sd_dem_model *m, const sd_dem_coef *c, 
     for (int q = 0; q < 3; q++)
       ft[q] = -kt * h[q] - etat * vt[q];
     double ft2 = ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2];
-    double cap = c->mu * fn;
+    double cap = k->mu * fn;
     if (ft2 > cap * cap) {
       /* sliding: Coulomb, and the spring is shortened to match (LAMMPS'
        * history rescaling) */
@@ -181,286 +221,784 @@ static inline void rolling_torque(double mu_r, double r_star, double fn, const d
   t[2] = s * wrel[2];
 }
 
+/* Per-particle scratch rows of the step (PK doubles each): a packed copy of
+ * what the pair loop reads, so that a pair touches two or three cache lines
+ * per particle instead of one line in each of sixteen arrays. */
+enum {
+  PK = 24,
+  PK_X = 0,   /* x, y, z, r, mass, material, frozen */
+  PK_VP = 8,  /* predicted full-step velocity (3) and spin (3) */
+  PK_VH = 16, /* half-step velocity and spin: the last drift (history slip) */
+  FK = 8      /* per-particle force (3) and torque (3) accumulators */
+};
+
+/* The constants of the last pair seen (monodisperse beds reuse them). */
+typedef struct pair_memo {
+  double ri, rj;
+  int32_t mi, mj;
+  contact_consts k;
+} pair_memo;
+
+static inline void memo_init(pair_memo *memo) {
+  memset(memo, 0, sizeof *memo);
+  memo->ri = memo->rj = -1.0; /* matches no radius */
+}
+
+typedef struct step_stats {
+  double max_ov;     /* overlap / smaller radius */
+  double v_eq2;      /* max over contacts of vn^2 + 2 E_normal / m* */
+  double approach_v; /* max closing speed of listed pairs not in contact */
+  double approach_t; /* min gap / closing speed of those */
+  long long contacts;
+} step_stats;
+
+static inline void stats_init(step_stats *st) {
+  st->max_ov = 0.0;
+  st->v_eq2 = 0.0;
+  st->approach_v = 0.0;
+  st->approach_t = INFINITY;
+  st->contacts = 0;
+}
+
+/* Velocity of i's contact point relative to j's: rows vi, vj hold velocity
+ * (3) and spin (3); li, lj are the levers, n the unit normal from i to j. */
+static inline void contact_point_velocity(const double *vi, const double *vj, double li, double lj,
+                                          const double n[3], int rot, double vr[3]) {
+  for (int c = 0; c < 3; c++)
+    vr[c] = vi[c] - vj[c];
+  if (rot) {
+    double w[3] = {li * vi[3] + lj * vj[3], li * vi[4] + lj * vj[4], li * vi[5] + lj * vj[5]};
+    double wn[3];
+    cross(w, n, wn);
+    for (int c = 0; c < 3; c++)
+      vr[c] += wn[c];
+  }
+}
+
+/* A listed pair not in contact: its closing speed along the line of centres
+ * and the time its gap would take to close, for the step proposal. */
+static inline void note_approach(step_stats *st, double dx, double dy, double dz, double d2,
+                                 double rs, const double *vi, const double *vj) {
+  double d = sqrt(d2);
+  double w = (dx * (vi[0] - vj[0]) + dy * (vi[1] - vj[1]) + dz * (vi[2] - vj[2])) / d;
+  if (w > 0.0) {
+    if (w > st->approach_v)
+      st->approach_v = w;
+    double tgap = (d - rs) / w;
+    if (tgap < st->approach_t)
+      st->approach_t = tgap;
+  }
+}
+
+/* One listed pair: 1 and the force on i, the torques on i and j in out[9]
+ * and the stored energy in *e when in contact; 0 when not (out untouched). */
+static inline int pair_kernel(const sd_dem_model *m, const double *P, size_t i, size_t j,
+                              double *hx, double *hy, double *hz, size_t q, double dt_hist, int rot,
+                              int approach, pair_memo *memo, step_stats *st, double out[9],
+                              double *e) {
+  const double *pi = P + PK * i, *pj = P + PK * j;
+  double dx = slsdem_min_image(pj[0] - pi[0], m->length[0], m->periodic[0]);
+  double dy = slsdem_min_image(pj[1] - pi[1], m->length[1], m->periodic[1]);
+  double dz = slsdem_min_image(pj[2] - pi[2], m->length[2], m->periodic[2]);
+  double ri = pi[3], rj = pj[3];
+  double d2 = dx * dx + dy * dy + dz * dz, rs = ri + rj;
+  if (pi[6] != 0.0 && pj[6] != 0.0)
+    return 0; /* both frozen */
+  if (d2 >= rs * rs || d2 == 0.0) {
+    if (hx && d2 >= rs * rs)
+      hx[q] = hy[q] = hz[q] = 0.0; /* contact lost: spring released */
+    if (approach && d2 > 0.0)
+      note_approach(st, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
+    return 0;
+  }
+  int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
+  if (!(ri == memo->ri && rj == memo->rj && mi == memo->mi && mj == memo->mj)) {
+    double mass_i = pi[4], mass_j = pj[4];
+    contact_consts_set(m, &m->coef[mi * m->n_materials + mj], ri * rj / rs,
+                       mass_i * mass_j / (mass_i + mass_j), &memo->k);
+    memo->ri = ri;
+    memo->rj = rj;
+    memo->mi = mi;
+    memo->mj = mj;
+  }
+  const contact_consts *k = &memo->k;
+  double d = sqrt(d2), inv = 1.0 / d;
+  double nv[3] = {dx * inv, dy * inv, dz * inv};
+  double delta = rs - d;
+  double rmin = ri < rj ? ri : rj;
+  if (delta > st->max_ov * rmin)
+    st->max_ov = delta / rmin;
+  const double *vi = pi + PK_VP, *vj = pj + PK_VP;
+  /* levers from the centres to the contact point */
+  double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
+  double vr[3];
+  contact_point_velocity(vi, vj, li, lj, nv, rot, vr);
+  double hist[3], *hp = NULL;
+  if (hx) {
+    hist[0] = hx[q];
+    hist[1] = hy[q];
+    hist[2] = hz[q];
+    hp = hist;
+  }
+  double f[3], fn, en;
+  double slip[3] = {0.0, 0.0, 0.0};
+  if (hp && dt_hist > 0.0) {
+    /* v_{n-1/2}: the velocities the last drift used */
+    double us[3];
+    contact_point_velocity(pi + PK_VH, pj + PK_VH, li, lj, nv, rot, us);
+    for (int c = 0; c < 3; c++)
+      slip[c] = us[c] * dt_hist;
+  }
+  *e = contact_force(m, k, delta, nv, vr, hp, slip, f, &fn, &en);
+  if (hp) {
+    hx[q] = hist[0];
+    hy[q] = hist[1];
+    hz[q] = hist[2];
+  }
+  st->contacts++;
+  {
+    /* the speed of an impact that carries this contact's energy: its
+     * collision time bounds the next step */
+    double vn = vr[0] * nv[0] + vr[1] * nv[1] + vr[2] * nv[2];
+    double v2 = vn * vn + 2.0 * en / k->m_star;
+    if (v2 > st->v_eq2)
+      st->v_eq2 = v2;
+  }
+  out[0] = f[0];
+  out[1] = f[1];
+  out[2] = f[2];
+  if (rot) {
+    /* the tangential part of f acts at the contact point */
+    double fnn = f[0] * nv[0] + f[1] * nv[1] + f[2] * nv[2];
+    double ft[3] = {f[0] - fnn * nv[0], f[1] - fnn * nv[1], f[2] - fnn * nv[2]};
+    double tq[3];
+    cross(nv, ft, tq);
+    double ti[3] = {li * tq[0], li * tq[1], li * tq[2]};
+    double tj[3] = {lj * tq[0], lj * tq[1], lj * tq[2]};
+    const sd_dem_coef *c = &m->coef[mi * m->n_materials + mj];
+    if (m->rolling && c->mu_roll > 0.0) {
+      double r_star = k->r_star, m_star = k->m_star;
+      double wrel[3] = {vi[3] - vj[3], vi[4] - vj[4], vi[5] - vj[5]};
+      double tr[3];
+      rolling_torque(c->mu_roll, r_star, fn, wrel, 1e-3 * sqrt(fn / (m_star * r_star) + 1e-300),
+                     tr);
+      for (int c3 = 0; c3 < 3; c3++) {
+        ti[c3] += tr[c3];
+        tj[c3] -= tr[c3];
+      }
+    }
+    for (int c3 = 0; c3 < 3; c3++) {
+      out[3 + c3] = ti[c3];
+      out[6 + c3] = tj[c3];
+    }
+  }
+  return 1;
+}
+
+/* Gravity, walls and blade of particle i into F (force, torque); fills its
+ * packed row. Returns the elastic energy stored in its wall contacts. */
+static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
+                                      double half_prev, int rot, int hist_on, double *P, double *F,
+                                      step_stats *st) {
+  double *pk = P + PK * i, *fk = F + FK * i;
+  double ri = a->r[i];
+  double mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
+  pk[0] = a->x[i];
+  pk[1] = a->y[i];
+  pk[2] = a->z[i];
+  pk[3] = ri;
+  pk[4] = mi;
+  pk[5] = (double)a->mat[i];
+  pk[6] = a->frozen && a->frozen[i] ? 1.0 : 0.0;
+  double *v = pk + PK_VP;
+  v[0] = a->vx[i] + half_prev * a->fx[i] * im;
+  v[1] = a->vy[i] + half_prev * a->fy[i] * im;
+  v[2] = a->vz[i] + half_prev * a->fz[i] * im;
+  if (rot) {
+    double ii = im / (0.4 * ri * ri);
+    v[3] = a->wx[i] + half_prev * a->tx[i] * ii;
+    v[4] = a->wy[i] + half_prev * a->ty[i] * ii;
+    v[5] = a->wz[i] + half_prev * a->tz[i] * ii;
+  } else
+    v[3] = v[4] = v[5] = 0.0;
+  if (hist_on) {
+    double *u = pk + PK_VH;
+    u[0] = a->vx[i];
+    u[1] = a->vy[i];
+    u[2] = a->vz[i];
+    u[3] = rot ? a->wx[i] : 0.0;
+    u[4] = rot ? a->wy[i] : 0.0;
+    u[5] = rot ? a->wz[i] : 0.0;
+  }
+  double f[3] = {mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2]};
+  double t[3] = {0.0, 0.0, 0.0};
+  double wall_e = 0.0;
+  double pos[3] = {pk[0], pk[1], pk[2]};
+  for (int ax = 0; ax < 3; ax++) {
+    if (!m->wall[ax])
+      continue;
+    for (int side = 0; side < 2; side++) {
+      double gap = side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
+      double delta = ri - gap;
+      double towards = side == 0 ? -v[ax] : v[ax]; /* closing speed on the wall */
+      if (!(delta > 0.0)) {
+        if (towards > 0.0) {
+          if (towards > st->approach_v)
+            st->approach_v = towards;
+          double tgap = -delta / towards;
+          if (tgap < st->approach_t)
+            st->approach_t = tgap;
+        }
+        continue;
+      }
+      if (delta > st->max_ov * ri)
+        st->max_ov = delta / ri;
+      double nv[3] = {0.0, 0.0, 0.0};
+      nv[ax] = side == 0 ? -1.0 : 1.0; /* from the particle towards the wall */
+      double vr[3] = {v[0], v[1], v[2]};
+      double li = ri - delta;
+      if (m->rotation) {
+        double w[3] = {li * v[3], li * v[4], li * v[5]}, wn[3];
+        cross(w, nv, wn);
+        vr[0] += wn[0];
+        vr[1] += wn[1];
+        vr[2] += wn[2];
+      }
+      const sd_dem_coef *c = &m->wall_coef[a->mat[i]];
+      contact_consts k;
+      contact_consts_set(m, c, ri, mi, &k);
+      double fw[3], fn, en;
+      /* wall friction without history: the spring term is omitted and the
+       * viscous tangential force is capped by Coulomb */
+      wall_e += contact_force(m, &k, delta, nv, vr, NULL, NULL, fw, &fn, &en);
+      st->contacts++;
+      double v2 = towards * towards + 2.0 * en / mi;
+      if (v2 > st->v_eq2)
+        st->v_eq2 = v2;
+      if (m->tangential && c->mu > 0.0) {
+        double vn = vr[0] * nv[0] + vr[1] * nv[1] + vr[2] * nv[2];
+        double vt[3] = {vr[0] - vn * nv[0], vr[1] - vn * nv[1], vr[2] - vn * nv[2]};
+        double vtm = sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+        if (vtm > 0.0) {
+          double kt = m->law == SD_DEM_HERTZ ? 8.0 * c->g_star * sqrt(ri * delta)
+                                             : m->linear_kt_ratio * m->linear_k;
+          double etat = m->law == SD_DEM_HERTZ ? fmax(c->alpha, 0.5) * sqrt(mi * kt)
+                                               : m->linear_c * sqrt(m->linear_kt_ratio);
+          double ftm = fmin(etat * vtm, c->mu * fn);
+          double ft[3] = {-ftm * vt[0] / vtm, -ftm * vt[1] / vtm, -ftm * vt[2] / vtm};
+          double tq[3];
+          cross(nv, ft, tq);
+          for (int c3 = 0; c3 < 3; c3++) {
+            fw[c3] += ft[c3];
+            t[c3] += li * tq[c3];
+          }
+        }
+      }
+      for (int c3 = 0; c3 < 3; c3++)
+        f[c3] += fw[c3];
+    }
+  }
+  if (m->blade) {
+    /* closest point of the plate: (blade_x, y, max(z, blade_z)) */
+    double ez = pos[2] > m->blade_z ? pos[2] : m->blade_z;
+    double dx = pos[0] - m->blade_x, dz = pos[2] - ez;
+    double dist2 = dx * dx + dz * dz;
+    if (dist2 < ri * ri && dist2 > 0.0) {
+      double dist = sqrt(dist2);
+      double nv[3] = {-dx / dist, 0.0, -dz / dist}; /* from the grain to the plate */
+      double vr[3] = {v[0] - m->blade_v, v[1], v[2]};
+      const sd_dem_coef *c = &m->wall_coef[a->mat[i]];
+      contact_consts k;
+      contact_consts_set(m, c, ri, mi, &k);
+      double fb[3], fn, en;
+      wall_e += contact_force(m, &k, ri - dist, nv, vr, NULL, NULL, fb, &fn, &en);
+      st->contacts++;
+      double vn = vr[0] * nv[0] + vr[1] * nv[1] + vr[2] * nv[2];
+      double v2 = vn * vn + 2.0 * en / mi;
+      if (v2 > st->v_eq2)
+        st->v_eq2 = v2;
+      for (int c3 = 0; c3 < 3; c3++)
+        f[c3] += fb[c3];
+    }
+  }
+  fk[0] = f[0];
+  fk[1] = f[1];
+  fk[2] = f[2];
+  fk[3] = t[0];
+  fk[4] = t[1];
+  fk[5] = t[2];
+  return wall_e;
+}
+
+static inline void stats_merge(step_stats *into, const step_stats *from) {
+  if (from->max_ov > into->max_ov)
+    into->max_ov = from->max_ov;
+  if (from->v_eq2 > into->v_eq2)
+    into->v_eq2 = from->v_eq2;
+  if (from->approach_v > into->approach_v)
+    into->approach_v = from->approach_v;
+  if (from->approach_t < into->approach_t)
+    into->approach_t = from->approach_t;
+  into->contacts += from->contacts;
+}
+
+static inline void add_pair(double *F, size_t i, size_t j, const double o[9], int rot) {
+  double *fi = F + FK * i, *fj = F + FK * j;
+  fi[0] += o[0];
+  fi[1] += o[1];
+  fi[2] += o[2];
+  fj[0] -= o[0];
+  fj[1] -= o[1];
+  fj[2] -= o[2];
+  if (rot) {
+    fi[3] += o[3];
+    fi[4] += o[4];
+    fi[5] += o[5];
+    fj[3] += o[6];
+    fj[4] += o[7];
+    fj[5] += o[8];
+  }
+}
+
+/* The Hertz pair loop in blocks: a scalar gather of the pairs in contact into
+ * structure-of-arrays rows, the contact law over the block as a loop the
+ * compiler vectorises (no branches: selects), and a scalar scatter in list
+ * order. The arithmetic is the same, operation for operation, whatever the
+ * vector width, so results do not depend on the instruction set chosen at run
+ * time (contraction into fused multiply-adds is off in this file). */
+enum { CB = 64 };
+
+typedef struct contact_block {
+  int n;
+  size_t q[CB], i[CB], j[CB];
+  /* in */
+  double dx[CB], dy[CB], dz[CB], d2[CB], ri[CB], rj[CB];
+  double kn[CB], cn[CB], kt[CB], ct[CB], mu[CB], ms[CB];
+  double v[3][CB], wi[3][CB], wj[3][CB]; /* predicted v_i - v_j, spins of i and j */
+  double u[3][CB], ui[3][CB], uj[3][CB]; /* the same at the half step (slip) */
+  double hx[CB], hy[CB], hz[CB];         /* tangential spring, in and out */
+  /* out */
+  double fx[CB], fy[CB], fz[CB]; /* on i */
+  double tix[CB], tiy[CB], tiz[CB], tjx[CB], tjy[CB], tjz[CB];
+  double e[CB], veq2[CB], ov[CB];
+} contact_block;
+
+static inline __attribute__((always_inline)) void
+contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, double dt_hist) {
+  const int n = b->n;
+#pragma omp simd
+  for (int k = 0; k < n; k++) {
+    double d = sqrt(b->d2[k]), inv = 1.0 / d;
+    double nx = b->dx[k] * inv, ny = b->dy[k] * inv, nz = b->dz[k] * inv;
+    double ri = b->ri[k], rj = b->rj[k];
+    double delta = ri + rj - d;
+    double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
+    double vrx = b->v[0][k], vry = b->v[1][k], vrz = b->v[2][k];
+    if (rot) {
+      double wx = li * b->wi[0][k] + lj * b->wj[0][k];
+      double wy = li * b->wi[1][k] + lj * b->wj[1][k];
+      double wz = li * b->wi[2][k] + lj * b->wj[2][k];
+      vrx += wy * nz - wz * ny;
+      vry += wz * nx - wx * nz;
+      vrz += wx * ny - wy * nx;
+    }
+    double vn = vrx * nx + vry * ny + vrz * nz;
+    double sd = sqrt(delta), qd = sqrt(sd);
+    double fn = b->kn[k] * delta * sd + b->cn[k] * qd * vn;
+    double en = 0.4 * b->kn[k] * delta * delta * sd;
+    double ktt = b->kt[k] * sd, etat = b->ct[k] * qd;
+    fn = clamp && fn < 0.0 ? 0.0 : fn;
+    double fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
+    double energy = en;
+    if (hist_on) {
+      double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+      double hx = b->hx[k], hy = b->hy[k], hz = b->hz[k];
+      double hn = hx * nx + hy * ny + hz * nz;
+      double h2 = hx * hx + hy * hy + hz * hz;
+      hx -= hn * nx;
+      hy -= hn * ny;
+      hz -= hn * nz;
+      double p2 = hx * hx + hy * hy + hz * hz;
+      /* the length correction is 1 + hn^2 / (2 p2): skip it below rounding */
+      int rescale = p2 > 0.0 && hn * hn > 1e-15 * p2;
+      double s = sqrt(h2 / (rescale ? p2 : 1.0));
+      s = rescale ? s : 1.0;
+      hx *= s;
+      hy *= s;
+      hz *= s;
+      double ux = b->u[0][k], uy = b->u[1][k], uz = b->u[2][k];
+      if (rot) {
+        double wx = li * b->ui[0][k] + lj * b->uj[0][k];
+        double wy = li * b->ui[1][k] + lj * b->uj[1][k];
+        double wz = li * b->ui[2][k] + lj * b->uj[2][k];
+        ux += wy * nz - wz * ny;
+        uy += wz * nx - wx * nz;
+        uz += wx * ny - wy * nx;
+      }
+      double slx = ux * dt_hist, sly = uy * dt_hist, slz = uz * dt_hist;
+      double sn = slx * nx + sly * ny + slz * nz;
+      hx += slx - sn * nx;
+      hy += sly - sn * ny;
+      hz += slz - sn * nz;
+      double ftx = -ktt * hx - etat * vtx, fty = -ktt * hy - etat * vty,
+             ftz = -ktt * hz - etat * vtz;
+      double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+      double cap = b->mu[k] * fn;
+      int slide = ft2 > cap * cap;
+      double ratio = cap / sqrt(slide ? ft2 : 1.0);
+      ratio = slide ? ratio : 1.0;
+      ftx *= ratio;
+      fty *= ratio;
+      ftz *= ratio;
+      /* sliding: Coulomb, and the spring is shortened to match (LAMMPS'
+       * history rescaling) */
+      int stiff = ktt > 0.0;
+      double ikt = 1.0 / (stiff ? ktt : 1.0);
+      double shx = stiff ? -(ftx + etat * vtx) * ikt : 0.0;
+      double shy = stiff ? -(fty + etat * vty) * ikt : 0.0;
+      double shz = stiff ? -(ftz + etat * vtz) * ikt : 0.0;
+      hx = slide ? shx : hx;
+      hy = slide ? shy : hy;
+      hz = slide ? shz : hz;
+      energy += 0.5 * ktt * (hx * hx + hy * hy + hz * hz);
+      b->hx[k] = hx;
+      b->hy[k] = hy;
+      b->hz[k] = hz;
+      fx += ftx;
+      fy += fty;
+      fz += ftz;
+    }
+    b->fx[k] = fx;
+    b->fy[k] = fy;
+    b->fz[k] = fz;
+    if (rot) {
+      /* the tangential part of f acts at the contact point */
+      double fnn = fx * nx + fy * ny + fz * nz;
+      double tx = fx - fnn * nx, ty = fy - fnn * ny, tz = fz - fnn * nz;
+      double qx = ny * tz - nz * ty, qy = nz * tx - nx * tz, qz = nx * ty - ny * tx;
+      b->tix[k] = li * qx;
+      b->tiy[k] = li * qy;
+      b->tiz[k] = li * qz;
+      b->tjx[k] = lj * qx;
+      b->tjy[k] = lj * qy;
+      b->tjz[k] = lj * qz;
+    }
+    b->e[k] = energy;
+    b->veq2[k] = vn * vn + 2.0 * en / b->ms[k];
+    b->ov[k] = delta / (ri < rj ? ri : rj);
+  }
+}
+
+static void contact_block_default(contact_block *b, int clamp, int rot, int hist_on,
+                                  double dt_hist) {
+  contact_block_body(b, clamp, rot, hist_on, dt_hist);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SD_DEM_DISPATCH 1
+__attribute__((target("avx2"))) static void contact_block_avx2(contact_block *b, int clamp, int rot,
+                                                               int hist_on, double dt_hist) {
+  contact_block_body(b, clamp, rot, hist_on, dt_hist);
+}
+__attribute__((target("avx512f,avx512dq"))) static void
+contact_block_avx512(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
+  contact_block_body(b, clamp, rot, hist_on, dt_hist);
+}
+#endif
+
+typedef void (*contact_block_fn)(contact_block *, int, int, int, double);
+
+static contact_block_fn contact_block_select(void) {
+#ifdef SD_DEM_DISPATCH
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+    return contact_block_avx512;
+  if (__builtin_cpu_supports("avx2"))
+    return contact_block_avx2;
+#endif
+  return contact_block_default;
+}
+
+/* Where the pair results go: summed into the particle accumulators in list
+ * order (one thread), or stored in per-pair slots (threads). */
+typedef struct pair_sink {
+  double *F;       /* accumulate (NULL: slots) */
+  double *pf, *pe; /* slots: 9 per pair, energy per pair (may be NULL) */
+  double energy;   /* accumulated energy (F mode) */
+} pair_sink;
+
+static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_fn fn,
+                        sd_dem_arrays *a, int rot, int hist_on, double dt_hist, pair_sink *sink,
+                        step_stats *st) {
+  if (b->n == 0)
+    return;
+  fn(b, m->clamp, rot, hist_on, dt_hist);
+  for (int k = 0; k < b->n; k++) {
+    size_t q = b->q[k];
+    if (hist_on) {
+      a->hx[q] = b->hx[k];
+      a->hy[q] = b->hy[k];
+      a->hz[q] = b->hz[k];
+    }
+    if (b->veq2[k] > st->v_eq2)
+      st->v_eq2 = b->veq2[k];
+    if (b->ov[k] > st->max_ov)
+      st->max_ov = b->ov[k];
+    double o[9] = {b->fx[k],  b->fy[k],  b->fz[k],  b->tix[k], b->tiy[k],
+                   b->tiz[k], b->tjx[k], b->tjy[k], b->tjz[k]};
+    if (!rot)
+      o[3] = o[4] = o[5] = o[6] = o[7] = o[8] = 0.0;
+    if (sink->F) {
+      add_pair(sink->F, b->i[k], b->j[k], o, rot);
+      sink->energy += b->e[k];
+    } else {
+      for (int c = 0; c < 9; c++)
+        sink->pf[9 * q + c] = o[c];
+      if (sink->pe)
+        sink->pe[q] = b->e[k];
+    }
+  }
+  st->contacts += b->n;
+  b->n = 0;
+}
+
+/* Row k of a block: relative velocity, and the spins of both (rot). */
+static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3][CB], int k,
+                                 const double *vi, const double *vj, int rot) {
+  for (int c = 0; c < 3; c++) {
+    v[c][k] = vi[c] - vj[c];
+    if (rot) {
+      wi[c][k] = vi[3 + c];
+      wj[c][k] = vj[3 + c];
+    }
+  }
+}
+
+/* Pairs [q0, q1) of a Hertz model without rolling resistance. In slot mode
+ * the caller has zeroed nothing: pairs not in contact get zero slots here. */
+static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0,
+                        size_t q1, double dt_hist, int rot, contact_block_fn fn, contact_block *b,
+                        pair_sink *sink, step_stats *st) {
+  const int hist_on = a->hx != NULL;
+  pair_memo memo;
+  memo_init(&memo);
+  b->n = 0;
+  for (size_t q = q0; q < q1; q++) {
+    size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    const double *pi = P + PK * i, *pj = P + PK * j;
+    double dx = slsdem_min_image(pj[0] - pi[0], m->length[0], m->periodic[0]);
+    double dy = slsdem_min_image(pj[1] - pi[1], m->length[1], m->periodic[1]);
+    double dz = slsdem_min_image(pj[2] - pi[2], m->length[2], m->periodic[2]);
+    double ri = pi[3], rj = pj[3];
+    double d2 = dx * dx + dy * dy + dz * dz, rs = ri + rj;
+    int frozen = pi[6] != 0.0 && pj[6] != 0.0;
+    if (frozen || d2 >= rs * rs || d2 == 0.0) {
+      if (!sink->F) {
+        for (int c = 0; c < 9; c++)
+          sink->pf[9 * q + c] = 0.0;
+        if (sink->pe)
+          sink->pe[q] = 0.0;
+      }
+      if (frozen)
+        continue;
+      if (hist_on && d2 >= rs * rs)
+        a->hx[q] = a->hy[q] = a->hz[q] = 0.0; /* contact lost: spring released */
+      if (d2 > 0.0)
+        note_approach(st, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
+      continue;
+    }
+    int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
+    if (!(ri == memo.ri && rj == memo.rj && mi == memo.mi && mj == memo.mj)) {
+      double mass_i = pi[4], mass_j = pj[4];
+      contact_consts_set(m, &m->coef[mi * m->n_materials + mj], ri * rj / rs,
+                         mass_i * mass_j / (mass_i + mass_j), &memo.k);
+      memo.ri = ri;
+      memo.rj = rj;
+      memo.mi = mi;
+      memo.mj = mj;
+    }
+    int k = b->n++;
+    b->q[k] = q;
+    b->i[k] = i;
+    b->j[k] = j;
+    b->dx[k] = dx;
+    b->dy[k] = dy;
+    b->dz[k] = dz;
+    b->d2[k] = d2;
+    b->ri[k] = ri;
+    b->rj[k] = rj;
+    b->kn[k] = memo.k.kn;
+    b->cn[k] = memo.k.cn;
+    b->kt[k] = memo.k.kt;
+    b->ct[k] = memo.k.ct;
+    b->mu[k] = memo.k.mu;
+    b->ms[k] = memo.k.m_star;
+    gather_motion(b->v, b->wi, b->wj, k, pi + PK_VP, pj + PK_VP, rot);
+    if (hist_on) {
+      b->hx[k] = a->hx[q];
+      b->hy[k] = a->hy[q];
+      b->hz[k] = a->hz[q];
+      gather_motion(b->u, b->ui, b->uj, k, pi + PK_VH, pj + PK_VH, rot);
+    }
+    if (b->n == CB)
+      block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
+  }
+  block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
+}
+
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
                 sd_dem_report *rep) {
   size_t n = a->n, np = a->n_pairs;
-  int rot = m->rotation;
+  const int rot = m->rotation, hist_on = a->hx != NULL;
+  const int approach = 1;
+  const int nthreads = m->threads > 0 ? m->threads : 1;
+  const int par_particles = nthreads > 1 && n > 8192 && !energies;
+  const int par_pairs = nthreads > 1 && np > 8192;
   int rc;
-  if ((rc = grow(&s->vp, &s->cap_particles, n, 6)) != 0 ||
-      (rc = grow(&s->pf, &s->cap_pairs, np, 9)) != 0)
+  if ((rc = grow(&s->vp, &s->cap_particles, n, PK)) != 0 ||
+      (rc = grow(&s->fk, &s->cap_fk, n, FK)) != 0)
     return rc;
-  if (energies && (rc = grow(&s->pe, &s->cap_pe, np, 1)) != 0)
+  if (par_pairs && (rc = grow(&s->pf, &s->cap_pairs, np, 9)) != 0)
+    return rc;
+  if (energies && par_pairs && (rc = grow(&s->pe, &s->cap_pe, np, 1)) != 0)
     return rc;
   memset(rep, 0, sizeof *rep);
-  const int nthreads = m->threads > 0 ? m->threads : 1;
-  (void)nthreads;
   const double half_prev = s->primed ? 0.5 * s->dt_prev : 0.0;
   const double dt_hist = s->primed ? s->dt_prev : 0.0;
-  double *vp = s->vp;
+  double *P = s->vp, *F = s->fk;
+  step_stats st;
+  stats_init(&st);
 
-  /* predicted full-step velocities for the damping terms */
-#pragma omp parallel for schedule(static) if (nthreads > 1 && n > 8192) num_threads(nthreads)
-  for (size_t i = 0; i < n; i++) {
-    double im = 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]);
-    vp[6 * i + 0] = a->vx[i] + half_prev * a->fx[i] * im;
-    vp[6 * i + 1] = a->vy[i] + half_prev * a->fy[i] * im;
-    vp[6 * i + 2] = a->vz[i] + half_prev * a->fz[i] * im;
-    if (rot) {
-      double ii = im / (0.4 * a->r[i] * a->r[i]);
-      vp[6 * i + 3] = a->wx[i] + half_prev * a->tx[i] * ii;
-      vp[6 * i + 4] = a->wy[i] + half_prev * a->ty[i] * ii;
-      vp[6 * i + 5] = a->wz[i] + half_prev * a->tz[i] * ii;
-    }
-  }
-
-  /* pair forces, each into its own slot (no races, thread-count independent) */
-  double *pf = s->pf, *pe = energies ? s->pe : NULL;
-  double max_ov = 0.0;
-  const int32_t nm = m->n_materials;
-#pragma omp parallel for schedule(static) reduction(max                                            \
-                                                    : max_ov) if (nthreads > 1 && np > 8192)       \
-    num_threads(nthreads)
-  for (size_t q = 0; q < np; q++) {
-    double *out = pf + 9 * q;
-    size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-    double dx = slsdem_min_image(a->x[j] - a->x[i], m->length[0], m->periodic[0]);
-    double dy = slsdem_min_image(a->y[j] - a->y[i], m->length[1], m->periodic[1]);
-    double dz = slsdem_min_image(a->z[j] - a->z[i], m->length[2], m->periodic[2]);
-    double ri = a->r[i], rj = a->r[j];
-    double d2 = dx * dx + dy * dy + dz * dz, rs = ri + rj;
-    int both_frozen = a->frozen && a->frozen[i] && a->frozen[j];
-    if (d2 >= rs * rs || both_frozen || d2 == 0.0) {
-      for (int k = 0; k < 9; k++)
-        out[k] = 0.0;
-      if (pe)
-        pe[q] = 0.0;
-      if (a->hx && d2 >= rs * rs)
-        a->hx[q] = a->hy[q] = a->hz[q] = 0.0; /* contact lost: spring released */
-      continue;
-    }
-    double d = sqrt(d2), inv = 1.0 / d;
-    double nv[3] = {dx * inv, dy * inv, dz * inv};
-    double delta = rs - d;
-    double rmin = ri < rj ? ri : rj;
-    if (delta / rmin > max_ov)
-      max_ov = delta / rmin;
-    double mi = sd_dem_mass(m, ri, a->mat[i]), mj = sd_dem_mass(m, rj, a->mat[j]);
-    double m_star = mi * mj / (mi + mj), r_star = ri * rj / rs;
-    const double *vi = vp + 6 * i, *vj = vp + 6 * j;
-    double vr[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
-    /* levers from the centres to the contact point */
-    double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-    if (rot) {
-      double w[3] = {li * vi[3] + lj * vj[3], li * vi[4] + lj * vj[4], li * vi[5] + lj * vj[5]};
-      double wn[3];
-      cross(w, nv, wn);
-      vr[0] += wn[0];
-      vr[1] += wn[1];
-      vr[2] += wn[2];
-    }
-    const sd_dem_coef *c = &m->coef[a->mat[i] * nm + a->mat[j]];
-    double hist[3], *hp = NULL;
-    if (a->hx) {
-      hist[0] = a->hx[q];
-      hist[1] = a->hy[q];
-      hist[2] = a->hz[q];
-      hp = hist;
-    }
-    double f[3], fn;
-    double slip[3] = {0.0, 0.0, 0.0};
-    if (hp && dt_hist > 0.0) {
-      /* v_{n-1/2}: the velocities the last drift used */
-      double us[3] = {a->vx[i] - a->vx[j], a->vy[i] - a->vy[j], a->vz[i] - a->vz[j]};
-      if (rot) {
-        double w[3] = {li * a->wx[i] + lj * a->wx[j], li * a->wy[i] + lj * a->wy[j],
-                       li * a->wz[i] + lj * a->wz[j]};
-        double wn[3];
-        cross(w, nv, wn);
-        us[0] += wn[0];
-        us[1] += wn[1];
-        us[2] += wn[2];
-      }
-      for (int k = 0; k < 3; k++)
-        slip[k] = us[k] * dt_hist;
-    }
-    double e = contact_force(m, c, delta, nv, vr, r_star, m_star, hp, slip, f, &fn);
-    if (hp) {
-      a->hx[q] = hist[0];
-      a->hy[q] = hist[1];
-      a->hz[q] = hist[2];
-    }
-    if (pe)
-      pe[q] = e;
-    out[0] = f[0];
-    out[1] = f[1];
-    out[2] = f[2];
-    if (rot) {
-      /* the tangential part of f acts at the contact point */
-      double fnn = f[0] * nv[0] + f[1] * nv[1] + f[2] * nv[2];
-      double ft[3] = {f[0] - fnn * nv[0], f[1] - fnn * nv[1], f[2] - fnn * nv[2]};
-      double tq[3];
-      cross(nv, ft, tq);
-      double ti[3] = {li * tq[0], li * tq[1], li * tq[2]};
-      double tj[3] = {lj * tq[0], lj * tq[1], lj * tq[2]};
-      if (m->rolling && c->mu_roll > 0.0) {
-        double wrel[3] = {vi[3] - vj[3], vi[4] - vj[4], vi[5] - vj[5]};
-        double tr[3];
-        rolling_torque(c->mu_roll, r_star, fn, wrel, 1e-3 * sqrt(fn / (m_star * r_star) + 1e-300),
-                       tr);
-        for (int k = 0; k < 3; k++) {
-          ti[k] += tr[k];
-          tj[k] -= tr[k];
-        }
-      }
-      for (int k = 0; k < 3; k++) {
-        out[3 + k] = ti[k];
-        out[6 + k] = tj[k];
-      }
-    }
-  }
-  rep->max_overlap_rel = max_ov;
-
-  /* gravity and walls, then the pair forces in list order (deterministic) */
+  /* 1. packed rows, predicted velocities, gravity and walls (per particle) */
   double wall_e = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    double mi = sd_dem_mass(m, a->r[i], a->mat[i]);
-    double f[3] = {mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2]};
-    double t[3] = {0.0, 0.0, 0.0};
-    double pos[3] = {a->x[i], a->y[i], a->z[i]};
-    double ri = a->r[i];
-    for (int ax = 0; ax < 3; ax++) {
-      if (!m->wall[ax])
-        continue;
-      for (int side = 0; side < 2; side++) {
-        double gap = side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
-        double delta = ri - gap;
-        if (!(delta > 0.0))
-          continue;
-        double nv[3] = {0.0, 0.0, 0.0};
-        nv[ax] = side == 0 ? -1.0 : 1.0; /* from the particle towards the wall */
-        const double *v = vp + 6 * i;
-        double vr[3] = {v[0], v[1], v[2]};
-        double li = ri - delta;
-        if (m->rotation) {
-          double w[3] = {li * v[3], li * v[4], li * v[5]}, wn[3];
-          cross(w, nv, wn);
-          vr[0] += wn[0];
-          vr[1] += wn[1];
-          vr[2] += wn[2];
-        }
-        const sd_dem_coef *c = &m->wall_coef[a->mat[i]];
-        double fw[3], fn;
-        /* wall friction without history: the spring term is omitted and the
-         * viscous tangential force is capped by Coulomb */
-        wall_e += contact_force(m, c, delta, nv, vr, ri, mi, NULL, NULL, fw, &fn);
-        if (m->tangential && c->mu > 0.0) {
-          double vn = vr[0] * nv[0] + vr[1] * nv[1] + vr[2] * nv[2];
-          double vt[3] = {vr[0] - vn * nv[0], vr[1] - vn * nv[1], vr[2] - vn * nv[2]};
-          double vtm = sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-          if (vtm > 0.0) {
-            double kt = m->law == SD_DEM_HERTZ ? 8.0 * c->g_star * sqrt(ri * delta)
-                                               : m->linear_kt_ratio * m->linear_k;
-            double etat = m->law == SD_DEM_HERTZ ? fmax(c->alpha, 0.5) * sqrt(mi * kt)
-                                                 : m->linear_c * sqrt(m->linear_kt_ratio);
-            double ftm = fmin(etat * vtm, c->mu * fn);
-            double ft[3] = {-ftm * vt[0] / vtm, -ftm * vt[1] / vtm, -ftm * vt[2] / vtm};
-            double tq[3];
-            cross(nv, ft, tq);
-            for (int k = 0; k < 3; k++) {
-              fw[k] += ft[k];
-              t[k] += li * tq[k];
-            }
-          }
-        }
-        for (int k = 0; k < 3; k++)
-          f[k] += fw[k];
-      }
+  if (par_particles) {
+#pragma omp parallel num_threads(nthreads)
+    {
+      step_stats local;
+      stats_init(&local);
+#pragma omp for schedule(static)
+      for (size_t i = 0; i < n; i++)
+        (void)particle_prepare(m, a, i, half_prev, rot, hist_on, P, F, &local);
+#pragma omp critical
+      stats_merge(&st, &local);
     }
-    if (m->blade) {
-      /* closest point of the plate: (blade_x, y, max(z, blade_z)) */
-      double ez = pos[2] > m->blade_z ? pos[2] : m->blade_z;
-      double dx = pos[0] - m->blade_x, dz = pos[2] - ez;
-      double dist2 = dx * dx + dz * dz;
-      if (dist2 < ri * ri && dist2 > 0.0) {
-        double dist = sqrt(dist2);
-        double nv[3] = {-dx / dist, 0.0, -dz / dist}; /* from the grain to the plate */
-        const double *v = vp + 6 * i;
-        double vr[3] = {v[0] - m->blade_v, v[1], v[2]};
-        const sd_dem_coef *c = &m->wall_coef[a->mat[i]];
-        double fb[3], fn;
-        wall_e += contact_force(m, c, ri - dist, nv, vr, ri, mi, NULL, NULL, fb, &fn);
-        for (int k = 0; k < 3; k++)
-          f[k] += fb[k];
-      }
-    }
-    a->fx[i] = f[0];
-    a->fy[i] = f[1];
-    a->fz[i] = f[2];
-    if (m->rotation) {
-      a->tx[i] = t[0];
-      a->ty[i] = t[1];
-      a->tz[i] = t[2];
-    }
-  }
-  double pair_e = 0.0;
-  for (size_t q = 0; q < np; q++) {
-    const double *o = pf + 9 * q;
-    size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-    a->fx[i] += o[0];
-    a->fy[i] += o[1];
-    a->fz[i] += o[2];
-    a->fx[j] -= o[0];
-    a->fy[j] -= o[1];
-    a->fz[j] -= o[2];
-    if (rot) {
-      a->tx[i] += o[3];
-      a->ty[i] += o[4];
-      a->tz[i] += o[5];
-      a->tx[j] += o[6];
-      a->ty[j] += o[7];
-      a->tz[j] += o[8];
-    }
-    if (pe)
-      pair_e += pe[q];
+  } else {
+    for (size_t i = 0; i < n; i++)
+      wall_e += particle_prepare(m, a, i, half_prev, rot, hist_on, P, F, &st);
   }
 
-  /* finish v_n, take energies, then kick and drift */
+  /* 2. pair forces, summed in list order after the walls (deterministic and
+   * independent of the thread count: parallel runs fill per-pair slots and
+   * sum them in the same order) */
+  double pair_e = 0.0;
+  const int blocked = m->law == SD_DEM_HERTZ && !m->rolling;
+  const contact_block_fn block_fn = blocked ? contact_block_select() : NULL;
+  if (par_pairs) {
+    double *pf = s->pf, *pe = energies ? s->pe : NULL;
+#pragma omp parallel num_threads(nthreads)
+    {
+      step_stats local;
+      stats_init(&local);
+      if (blocked) {
+        contact_block b;
+        pair_sink sink = {NULL, pf, pe, 0.0};
+#ifdef _OPENMP
+        size_t nt = (size_t)omp_get_num_threads(), id = (size_t)omp_get_thread_num();
+#else
+        size_t nt = 1, id = 0;
+#endif
+        size_t q0 = np * id / nt, q1 = np * (id + 1) / nt;
+        hertz_pairs(m, a, P, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
+      } else {
+        pair_memo memo;
+        memo_init(&memo);
+#pragma omp for schedule(static)
+        for (size_t q = 0; q < np; q++) {
+          double e = 0.0;
+          size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+          double *out = pf + 9 * q;
+          if (!pair_kernel(m, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo,
+                           &local, out, &e))
+            for (int c = 0; c < 9; c++)
+              out[c] = 0.0;
+          if (pe)
+            pe[q] = e;
+        }
+      }
+#pragma omp critical
+      stats_merge(&st, &local);
+    }
+    for (size_t q = 0; q < np; q++) {
+      add_pair(F, (size_t)a->pairs[q].i, (size_t)a->pairs[q].j, pf + 9 * q, rot);
+      if (pe)
+        pair_e += pe[q];
+    }
+  } else if (blocked) {
+    contact_block b;
+    pair_sink sink = {F, NULL, NULL, 0.0};
+    hertz_pairs(m, a, P, 0, np, dt_hist, rot, block_fn, &b, &sink, &st);
+    pair_e = sink.energy;
+  } else {
+    pair_memo memo;
+    memo_init(&memo);
+    double out[9];
+    for (size_t q = 0; q < np; q++) {
+      double e = 0.0;
+      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      if (pair_kernel(m, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo, &st, out,
+                      &e)) {
+        add_pair(F, i, j, out, rot);
+        pair_e += e;
+      }
+    }
+  }
+
+  /* 3. finish v_n, take energies, then kick and drift (serial: the sums of the
+   * report do not depend on the thread count) */
   double ke = 0.0, vmax2 = 0.0, gpe = 0.0, fratio = 0.0;
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
   size_t moving = 0;
   int bad = 0;
+  const double h = 0.5 * dt;
   for (size_t i = 0; i < n; i++) {
-    double mi = sd_dem_mass(m, a->r[i], a->mat[i]), im = 1.0 / mi;
-    if (a->frozen && a->frozen[i]) {
+    const double *pk = P + PK * i, *fk = F + FK * i;
+    double mi = pk[4], im = 1.0 / mi;
+    a->fx[i] = fk[0];
+    a->fy[i] = fk[1];
+    a->fz[i] = fk[2];
+    if (rot) {
+      a->tx[i] = fk[3];
+      a->ty[i] = fk[4];
+      a->tz[i] = fk[5];
+    }
+    if (pk[6] != 0.0) {
       a->vx[i] = a->vy[i] = a->vz[i] = 0.0;
       if (rot)
         a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
       if (energies)
-        gpe -= mi * (m->gravity[0] * a->x[i] + m->gravity[1] * a->y[i] + m->gravity[2] * a->z[i]);
+        gpe -= mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
       continue;
     }
     moving++;
     if (g_norm > 0.0) /* each grain counts at most 1: a few ringing rattlers do not
                          outweigh a static bed */
-      fratio += fmin(1.0, sqrt(a->fx[i] * a->fx[i] + a->fy[i] * a->fy[i] + a->fz[i] * a->fz[i]) *
-                              im / g_norm);
-    double vx = a->vx[i] + half_prev * a->fx[i] * im;
-    double vy = a->vy[i] + half_prev * a->fy[i] * im;
-    double vz = a->vz[i] + half_prev * a->fz[i] * im;
+      fratio += fmin(1.0, sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm);
+    double vx = a->vx[i] + half_prev * fk[0] * im;
+    double vy = a->vy[i] + half_prev * fk[1] * im;
+    double vz = a->vz[i] + half_prev * fk[2] * im;
     double v2 = vx * vx + vy * vy + vz * vz;
     ke += 0.5 * mi * v2;
     vmax2 = v2 > vmax2 ? v2 : vmax2;
     if (energies)
-      gpe -= mi * (m->gravity[0] * a->x[i] + m->gravity[1] * a->y[i] + m->gravity[2] * a->z[i]);
-    double h = 0.5 * dt;
-    vx += h * a->fx[i] * im;
-    vy += h * a->fy[i] * im;
-    vz += h * a->fz[i] * im;
+      gpe -= mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
+    vx += h * fk[0] * im;
+    vy += h * fk[1] * im;
+    vz += h * fk[2] * im;
     a->vx[i] = vx;
     a->vy[i] = vy;
     a->vz[i] = vz;
-    double p[3] = {a->x[i] + dt * vx, a->y[i] + dt * vy, a->z[i] + dt * vz};
+    double p[3] = {pk[0] + dt * vx, pk[1] + dt * vy, pk[2] + dt * vz};
     for (int ax = 0; ax < 3; ax++)
       if (m->periodic[ax] && (p[ax] < m->lo[ax] || p[ax] >= m->hi[ax])) {
         p[ax] -= m->length[ax] * floor((p[ax] - m->lo[ax]) / m->length[ax]);
@@ -470,17 +1008,17 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     a->x[i] = p[0];
     a->y[i] = p[1];
     a->z[i] = p[2];
-    if (!isfinite(v2) || !isfinite(a->fx[i] + a->fy[i] + a->fz[i]))
+    if (!isfinite(v2) || !isfinite(fk[0] + fk[1] + fk[2]))
       bad = 1;
     if (rot) {
-      double ii = im / (0.4 * a->r[i] * a->r[i]);
-      double wx = a->wx[i] + half_prev * a->tx[i] * ii;
-      double wy = a->wy[i] + half_prev * a->ty[i] * ii;
-      double wz = a->wz[i] + half_prev * a->tz[i] * ii;
-      ke += 0.5 * mi * 0.4 * a->r[i] * a->r[i] * (wx * wx + wy * wy + wz * wz);
-      a->wx[i] = wx + h * a->tx[i] * ii;
-      a->wy[i] = wy + h * a->ty[i] * ii;
-      a->wz[i] = wz + h * a->tz[i] * ii;
+      double ri = pk[3], ii = im / (0.4 * ri * ri);
+      double wx = a->wx[i] + half_prev * fk[3] * ii;
+      double wy = a->wy[i] + half_prev * fk[4] * ii;
+      double wz = a->wz[i] + half_prev * fk[5] * ii;
+      ke += 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
+      a->wx[i] = wx + h * fk[3] * ii;
+      a->wy[i] = wy + h * fk[4] * ii;
+      a->wz[i] = wz + h * fk[5] * ii;
     }
   }
   rep->kinetic = ke;
@@ -490,6 +1028,11 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   rep->n_moving = moving;
   rep->force_ratio = moving ? fratio / (double)moving : 0.0;
   rep->nonfinite = bad || !isfinite(ke);
+  rep->max_overlap_rel = st.max_ov;
+  rep->contact_speed = sqrt(st.v_eq2);
+  rep->approach_speed = st.approach_v;
+  rep->approach_time = st.approach_t;
+  rep->contacts = st.contacts;
   s->primed = 1;
   s->dt_prev = dt;
   return 0;

@@ -68,10 +68,12 @@ typedef struct sd_dem_arrays {
 
 /* Scratch owned by the caller (grows as needed), and the integrator state. */
 typedef struct sd_dem_scratch {
-  double *pf; /* per pair: force on i (3), torque on i (3), torque on j (3) */
-  double *pe; /* per pair elastic energy (only when energies are asked) */
-  double *vp; /* per particle predicted velocity (3) and spin (3) */
-  size_t cap_pairs, cap_particles, cap_pe;
+  double *pf; /* per pair, threaded runs: force on i (3), torque on i (3), torque on j (3) */
+  double *pe; /* per pair elastic energy (threaded runs that ask for energies) */
+  double *vp; /* per particle packed row: position, radius, mass, material, frozen,
+                 predicted velocity and spin, half-step velocity and spin (24) */
+  double *fk; /* per particle force and torque accumulators (8) */
+  size_t cap_pairs, cap_particles, cap_pe, cap_fk;
   int primed;     /* 0: the velocities are full-step (start or restart) */
   double dt_prev; /* s */
 } sd_dem_scratch;
@@ -86,6 +88,12 @@ typedef struct sd_dem_report {
   double force_ratio;     /* mean of min(1, |F_i| / (m_i |g|)) over moving particles (0
                              without g): 1 in free fall, ~0 in static equilibrium */
   int nonfinite;          /* a force or velocity is not finite */
+  /* for the step proposal (sd_dem_adaptive_dt) */
+  double contact_speed;  /* m/s: max over contacts (pairs and walls) of the impact speed that
+                            carries the contact's normal energy, sqrt(vn^2 + 2 E_n / m*) */
+  double approach_speed; /* m/s: max closing speed of listed pairs (and walls) not in contact */
+  double approach_time;  /* s: min gap / closing speed of those (INFINITY: none) */
+  long long contacts;    /* pair and wall contacts */
 } sd_dem_report;
 
 /* Fills the pair and wall coefficient tables (Tsuji alpha from each pair's

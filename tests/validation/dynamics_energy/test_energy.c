@@ -68,12 +68,8 @@ int main(void) {
       e0 = e;
     worst = fmax(worst, fabs(e - e0) / e0);
     contact_frac = fmax(contact_frac, rep.elastic / e);
-    if (s % 100 == 0) { /* count pairs in contact, as a sign that collisions happen */
-      for (size_t q = 0; q < w.pairs.set.n; q++)
-        if (w.scratch.pf[9 * q] != 0.0 || w.scratch.pf[9 * q + 1] != 0.0 ||
-            w.scratch.pf[9 * q + 2] != 0.0)
-          contacts++;
-    }
+    if (s % 100 == 0) /* count pairs in contact, as a sign that collisions happen */
+      contacts += (long)rep.contacts;
   }
   printf("energy: %zu particles, 1e5 steps at dt = %.3e s, worst |dE|/E = %.3e, largest "
          "contact share %.3f, contacts seen %ld, neighbour builds %lld\n",

@@ -1,0 +1,71 @@
+/* The contact loop gives the same bits with one thread and with two: the
+ * threaded loop computes each pair into its own slot and the slots are summed
+ * in list order, as the one-thread loop sums them. A disordered, colliding
+ * bed of 9216 grains (above the sizes at which the loops are threaded), with
+ * friction, tangential history and rotation, run 300 steps both ways. */
+#include "../dynamics_common/dem_harness.h"
+#include "sd_test.h"
+#include <math.h>
+#include <slsdem/random.h>
+#include <string.h>
+
+static void run(int threads, int law, size_t *n_out, double **state) {
+  const double r = 25e-6, a = 1.995 * r; /* 0.25 % overlaps on a lattice */
+  const int nx = 24, nz = 16;
+  double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 8) * a};
+  slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL};
+  dem_world w;
+  world_init(&w, lo, hi, b, -9.81, (sd_dem_law)law, 1, 0, 0);
+  w.mat[0].friction = 0.5;
+  world_prepare(&w);
+  w.model.threads = threads;
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < nx; j++)
+      for (int i = 0; i < nx; i++)
+        world_add(&w, (i + 0.5) * a, (j + 0.5) * a, r * 1.001 + k * a, r, 0);
+  /* random velocities: the grains collide, slide and spin */
+  double *v[3] = {world_real(&w, "velocity", 0), world_real(&w, "velocity", 1),
+                  world_real(&w, "velocity", 2)};
+  size_t n = w.p.set.n;
+  for (size_t i = 0; i < n; i++) {
+    slsdem_rng rng;
+    slsdem_rng_init(&rng, 7, 0, i);
+    for (int c = 0; c < 3; c++)
+      v[c][i] = 0.05 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
+  }
+  sd_dem_arrays arr;
+  world_arrays(&w, &arr);
+  double dt = sd_dem_stable_dt(&w.model, &arr, 1.0, 0.01, 0.2);
+  sd_dem_report rep;
+  for (int s = 0; s < 300; s++)
+    if (world_step(&w, dt, 0, &rep) != 0)
+      break;
+  const char *names[] = {"position", "velocity", "angular_velocity", "force"};
+  *state = malloc(12 * n * sizeof **state);
+  for (int f = 0; f < 4; f++)
+    for (int c = 0; c < 3; c++)
+      memcpy(*state + (size_t)(3 * f + c) * n, world_real(&w, names[f], c), n * sizeof(double));
+  *n_out = n;
+  printf("law %d, %d thread(s): %zu grains, %zu pairs listed, %lld contacts at the end\n", law,
+         threads, n, w.pairs.set.n, rep.contacts);
+  world_free(&w);
+}
+
+int main(void) {
+  for (int law = 0; law < 2; law++) {
+    size_t n1, n2;
+    double *s1, *s2;
+    run(1, law, &n1, &s1);
+    run(2, law, &n2, &s2);
+    CHECK(n1 == n2);
+    size_t differ = 0;
+    for (size_t k = 0; k < 12 * n1; k++)
+      differ += memcmp(&s1[k], &s2[k], sizeof(double)) != 0;
+    printf("law %d: %zu of %zu state values differ between 1 and 2 threads\n", law, differ,
+           12 * n1);
+    CHECK(differ == 0);
+    free(s1);
+    free(s2);
+  }
+  return sd_test_finish("validation_dynamics_threads");
+}
