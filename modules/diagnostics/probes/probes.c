@@ -4,6 +4,7 @@
  * its point, once that grain is within `reach` (default one diameter) of it (so a point in a layer
  * that is not deposited yet attaches when the layer arrives), and follows that
  * grain by id from then on. */
+#include "../common/rows.h"
 #include "../common/track.h"
 #include <slsdem/slsdem.h>
 
@@ -165,13 +166,6 @@ static void attach(probes_self *s, const slsdem_host *host, double t) {
   }
 }
 
-static slsdem_index find_row(const int64_t *id, slsdem_index n, int64_t want) {
-  for (slsdem_index i = 0; i < n; i++)
-    if (id[i] == want)
-      return i;
-  return -1;
-}
-
 /* Samples at time t: the time above the melting point is accumulated over the
  * step ending at t with the end-of-step temperature (first order in dt; the
  * series resolves the history). */
@@ -185,7 +179,7 @@ static int sample(probes_self *s, const slsdem_host *host, double t, int record)
     probe *p = s->pr + k;
     if (p->id < 0)
       continue;
-    slsdem_index i = find_row(id, n, p->id);
+    slsdem_index i = sd_diag_row_of_id(id, n, p->id);
     if (i < 0)
       continue; /* the grain was removed: the probe keeps what it had */
     double T = temp[i];

@@ -1,0 +1,1 @@
+slsdem_add_module(diagnostics.rebound SOURCES rebound.c)
