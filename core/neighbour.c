@@ -214,26 +214,32 @@ int sd_neighbour_brute_force(const sd_particles *p, const slsdem_scene *scene, d
   return 0;
 }
 
-int sd_neighbour_needs_rebuild(const sd_neighbour *nb, const sd_particles *p) {
+int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
   if (nb->builds == 0 || p->set.n != nb->n0)
     return 1;
   views v;
   if (get_views(p, &v) != 0)
     return 1;
-  double half = 0.5 * nb->skin;
+  /* a pair's gap shrinks by at most the two displacements plus the two
+   * radius growths, so both count against skin/2; the growth expected before
+   * the next check is taken off, so that no pair can close its gap between
+   * two checks */
+  double limit = 0.5 * nb->skin - nb->disp_growth;
+  double dmax = 0.0;
   for (size_t i = 0; i < v.n; i++) {
     if (v.id[i] != nb->id0[i])
       return 1;
     double dx = min_image(v.x[i] - nb->x0[i], nb->length[0], nb->periodic[0]);
     double dy = min_image(v.y[i] - nb->y0[i], nb->length[1], nb->periodic[1]);
     double dz = min_image(v.z[i] - nb->z0[i], nb->length[2], nb->periodic[2]);
-    /* a pair's gap shrinks by at most the two displacements plus the two
-     * radius growths, so both count against skin/2 */
     double grow_r = fmax(0.0, v.r[i] - nb->r0[i]);
     double d = sqrt(dx * dx + dy * dy + dz * dz) + grow_r;
-    if (!(d <= half)) /* NaN positions also force a rebuild */
+    if (!(d <= limit)) /* NaN positions also force a rebuild */
       return 1;
+    dmax = d > dmax ? d : dmax;
   }
+  nb->disp_growth = fmax(0.0, dmax - nb->disp_last);
+  nb->disp_last = dmax;
   return 0;
 }
 
@@ -580,6 +586,7 @@ int sd_neighbour_build(sd_neighbour *nb, const sd_particles *p, const slsdem_sce
   free(old_hi);
   if ((rc = remember(nb, &v)) != 0)
     return rc;
+  nb->disp_last = 0.0; /* disp_growth is kept: the speeds have not changed */
   nb->builds++;
   return 0;
 

@@ -27,6 +27,11 @@ typedef struct sd_neighbour {
   int64_t *id0;
   size_t n0;
   int64_t builds;
+  /* largest displacement (+ radius growth) seen at the last check, and how
+   * much it grew over the check before: the next check is assumed to grow as
+   * much, so the list is rebuilt one step early rather than one step late
+   * (large steps of grains in free flight) */
+  double disp_last, disp_growth;
   /* box of the last build, for minimum-image displacements */
   double length[3];
   int periodic[3];
@@ -56,7 +61,7 @@ void sd_neighbour_free(sd_neighbour *nb);
 /* 1 if some particle moved more than skin/2 since the last build (minimum
  * image on periodic axes; a radius growth counts as displacement), or the
  * particle count or row order changed, or nothing was built yet; else 0. */
-int sd_neighbour_needs_rebuild(const sd_neighbour *nb, const sd_particles *p);
+int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p);
 /* Rebuilds the list and carries pair-field values over by gid key (hash,
  * O(pairs)); a new pair gets each field's initial value. Cutoff of a pair:
  * r_i + r_j + reach + skin. A periodic axis must be at least two of the

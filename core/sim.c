@@ -779,6 +779,57 @@ static int check_finite(sd_sim *s) {
   return 0;
 }
 
+/* Sub-steps of an ADAPTIVE_SUBSTEPS module over [t, t + dt]: before each
+ * sub-step after the first the module proposes again, and the rest of the
+ * macro step is split evenly over ceil(rest / proposal) sub-steps, so the
+ * last one lands on t + dt and none exceeds its proposal. step.nsub is the
+ * count expected at that sub-step (the last sub-step has substep == nsub - 1). */
+static int run_adaptive_substeps(sd_sim *s, sd_instance *in, int phase, double t, double dt,
+                                 double p) {
+  const double end = t + dt;
+  double tau = t;
+  int rc = 0;
+  for (long j = 0;; j++) {
+    if (j > 0) {
+      if (in->writes_position && (rc = neighbour_update(s, 0)) != 0)
+        return rc;
+      double w0 = now_seconds();
+      p = in->desc->propose_dt(in->self, &in->host, tau);
+      in->wall_other += now_seconds() - w0;
+      if (!(p > 0)) {
+        sd_diag_error(s->diag, pipe_mark(s), NULL,
+                      "the module must propose a positive step (INFINITY for no limit)",
+                      "module %s proposed step %g s at t = %.9g s", in->desc->name, p, tau);
+        return SLSDEM_ERR_INVALID;
+      }
+      if (p < in->min_proposal)
+        in->min_proposal = p;
+    }
+    double rest = end - tau;
+    double left = 1.0;
+    if (isfinite(p) && p > 0) {
+      left = ceil(rest / p * (1.0 - 1e-12));
+      if (left < 1.0)
+        left = 1.0;
+      if (left > 2e9 || j > 2000000000L) {
+        sd_diag_error(s->diag, pipe_mark(s), NULL, "reduce run.dt_max",
+                      "module %s needs %.3g sub-steps in one macro step", in->desc->name,
+                      left + (double)j);
+        return SLSDEM_ERR_INVALID;
+      }
+    }
+    int last = left <= 1.0;
+    double sub = last ? rest : rest / left;
+    if (isfinite(p) && sub / p > in->max_subdt_over_proposal)
+      in->max_subdt_over_proposal = sub / p;
+    rc = run_hook(s, in, phase, tau, sub, (int)j, (int)(j + (long)left));
+    in->substeps++;
+    if (rc != 0 || last)
+      return rc;
+    tau += sub;
+  }
+}
+
 /* Runs every phase once for the macro step [t, t + dt]. At a sync point (the
  * step ends on a scheduled event) SLOW modules are brought up to date. */
 static int run_phases(sd_sim *s, double dt, const double *proposal, int sync) {
@@ -791,7 +842,10 @@ static int run_phases(sd_sim *s, double dt, const double *proposal, int sync) {
       if (!in->active || !in->desc->phase[phase])
         continue;
       int rc = 0;
-      if (in->desc->rate == SLSDEM_RATE_SUBCYCLE) {
+      if (in->desc->rate == SLSDEM_RATE_SUBCYCLE &&
+          (in->desc->flags & SLSDEM_MODULE_ADAPTIVE_SUBSTEPS)) {
+        rc = run_adaptive_substeps(s, in, phase, t, dt, proposal[k]);
+      } else if (in->desc->rate == SLSDEM_RATE_SUBCYCLE) {
         double p = proposal[k];
         int n = 1;
         if (isfinite(p) && p > 0) {

@@ -49,7 +49,7 @@ static const slsdem_module_descriptor fixture = {
 #if ABI_CASE == 4
             SLSDEM_ABI_MINOR + 1,
 #elif ABI_CASE == 5
-            SLSDEM_ABI_MINOR - 1,
+            0, /* a 1.0 module: its descriptor ends before `references` */
 #else
             SLSDEM_ABI_MINOR,
 #endif

@@ -19,6 +19,18 @@ typedef struct dem_module {
   sd_dem_material *mat;
   sd_dem_scratch scratch;
   double impact_speed, fraction_collision, fraction_rayleigh;
+  int adaptive;        /* step: adaptive */
+  int rayleigh_given;  /* the Rayleigh cap applies to adaptive steps only when set */
+  double displacement; /* largest move per step, fraction of the smallest radius */
+  /* the last step's report, for the next proposal (valid when have_report) */
+  int have_report;
+  sd_dem_report last;
+  double last_dt;
+  /* smallest radius per material and overall, for the proposal; refreshed
+   * when the particle count changes */
+  double *rmin;
+  double rmin_all;
+  slsdem_index rmin_n;
   double settle_energy, settle_force_ratio;
   double freeze_depth, freeze_speed; /* depth in diameters, 0: off */
   int64_t freeze_interval;
@@ -31,7 +43,8 @@ typedef struct dem_module {
   double max_speed_seen;   /* m/s, since the wake */
   int64_t steps, removed, settled_count, frozen_now;
   int64_t steps_since_freeze;
-  int64_t *rows; /* scratch for removals */
+  int64_t quiet_checks; /* consecutive macro steps that met the settle test */
+  int64_t *rows;        /* scratch for removals */
   size_t rows_cap;
 } dem_module;
 
@@ -59,10 +72,21 @@ static const slsdem_param_spec dem_params[] = {
      "is used when larger)"},
     {"dt_fraction", SLSDEM_PARAM_REAL, "0.01", 0, 1,
      SLSDEM_PARAM_RANGED | SLSDEM_PARAM_MIN_EXCLUSIVE, NULL, "1",
-     "step as a fraction of the collision time (Hertz at impact_speed, or linear)"},
+     "step as a fraction of the collision time (Hertz at the governing impact speed, or linear)"},
+    {"step", SLSDEM_PARAM_CHOICE, "adaptive", 0, 0, 0, "adaptive|fixed", NULL,
+     "adaptive: before each sub-step, dt_fraction of the Hertz collision time at the largest "
+     "speed any contact or closing pair carries (sqrt(vn^2 + 2 E_elastic / m*)), at most "
+     "displacement x the smallest radius of travel per step: the step grows while grains fly "
+     "free or rest and shrinks as they land; fixed: the collision time at impact_speed (or twice "
+     "the fastest particle), capped by rayleigh_fraction, once per macro step"},
+    {"displacement", SLSDEM_PARAM_REAL, "0.02", 0, 1,
+     SLSDEM_PARAM_RANGED | SLSDEM_PARAM_MIN_EXCLUSIVE, NULL, "1",
+     "adaptive: largest travel of a particle per step as a fraction of the smallest radius "
+     "(keep it below half of run.skin / r_min, 0.05 by default)"},
     {"rayleigh_fraction", SLSDEM_PARAM_REAL, "0.2", 0, 10,
      SLSDEM_PARAM_RANGED | SLSDEM_PARAM_MIN_EXCLUSIVE, NULL, "1",
-     "cap of the step as a fraction of the Rayleigh time (Hertz)"},
+     "cap of the step as a fraction of the Rayleigh time (Hertz; fixed steps, or adaptive "
+     "steps when given)"},
     {"settle_energy", SLSDEM_PARAM_REAL, "1.0e-15", 0, 1e30, SLSDEM_PARAM_RANGED, NULL, "J",
      "bed.settled when the mean kinetic energy per particle falls below this"},
     {"settle_force_ratio", SLSDEM_PARAM_REAL, "0.2", 0, 1e30, SLSDEM_PARAM_RANGED, NULL, "1",
@@ -130,6 +154,7 @@ static void dem_destroy(void *self) {
   sd_dem_model_free(&m->model);
   sd_dem_scratch_free(&m->scratch);
   free(m->mat);
+  free(m->rmin);
   free(m->rows);
   free(m);
 }
@@ -153,6 +178,9 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->impact_speed = host->param_real(ctx, "impact_speed");
   m->fraction_collision = host->param_real(ctx, "dt_fraction");
   m->fraction_rayleigh = host->param_real(ctx, "rayleigh_fraction");
+  m->adaptive = strcmp(host->param_string(ctx, "step"), "adaptive") == 0;
+  m->rayleigh_given = host->param_given(ctx, "rayleigh_fraction");
+  m->displacement = host->param_real(ctx, "displacement");
   m->settle_energy = host->param_real(ctx, "settle_energy");
   m->settle_force_ratio = host->param_real(ctx, "settle_force_ratio");
   m->freeze_depth = host->param_real(ctx, "freeze_depth");
@@ -184,6 +212,12 @@ static int dem_create(const slsdem_host *host, void **self) {
     return SLSDEM_ERR_NOMEM;
   }
   md->mat = m->mat;
+  m->rmin = calloc((size_t)(nm > 0 ? nm : 1), sizeof *m->rmin);
+  if (!m->rmin) {
+    host->report(ctx, SLSDEM_ERR_NOMEM, "out of memory", NULL, NULL);
+    return SLSDEM_ERR_NOMEM;
+  }
+  m->rmin_n = -1;
   int any_friction = 0, any_rolling = 0;
   for (int32_t k = 0; k < nm; k++) {
     sd_dem_material *t = &m->mat[k];
@@ -266,6 +300,54 @@ static int bind(dem_module *m, const slsdem_host *host, sd_dem_arrays *a) {
          (!m->model.tangential || a->n_pairs == 0 || a->hx);
 }
 
+/* Smallest radius per material and overall (only when the count changed:
+ * deposits and removals change it; sintering growth only enlarges radii). */
+static void refresh_radii(dem_module *m, const sd_dem_arrays *a) {
+  if ((slsdem_index)a->n == m->rmin_n)
+    return;
+  sd_dem_min_radii(&m->model, a, m->rmin);
+  m->rmin_all = INFINITY;
+  for (int32_t k = 0; k < m->model.n_materials; k++)
+    m->rmin_all = fmin(m->rmin_all, m->rmin[k]);
+  m->rmin_n = (slsdem_index)a->n;
+}
+
+/* Adaptive step from the last step's report (O(materials)). */
+static double adaptive_dt(const dem_module *m) {
+  const sd_dem_model *md = &m->model;
+  const sd_dem_report *r = &m->last;
+  const double fc = m->fraction_collision;
+  const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
+  double dt = INFINITY;
+  /* contacts: the collision time at the speed their energy stands for */
+  if (r->contacts > 0)
+    dt = sd_dem_stable_dt_for(md, m->rmin, fmax(r->contact_speed, 1e-12), fc, fr);
+  /* closing pairs: either the gap does not close within the step, or the
+   * step resolves the impact it leads to. The gaps were measured at the start
+   * of the last step: that step's drift has closed them by last_dt since. */
+  if (r->approach_speed > 0.0) {
+    double closing = fmax(0.0, r->approach_time - m->last_dt);
+    dt =
+        fmin(dt, fmax(0.5 * closing, sd_dem_stable_dt_for(md, m->rmin, r->approach_speed, fc, fr)));
+  }
+  if (md->blade && md->blade_v > 0.0)
+    dt = fmin(dt, sd_dem_stable_dt_for(md, m->rmin, md->blade_v, fc, fr));
+  /* travel per step: the neighbour list must see every pair before it closes */
+  double reach = m->displacement * m->rmin_all;
+  if (r->max_speed > 0.0)
+    dt = fmin(dt, reach / r->max_speed);
+  double g = sqrt(md->gravity[0] * md->gravity[0] + md->gravity[1] * md->gravity[1] +
+                  md->gravity[2] * md->gravity[2]);
+  if (g > 0.0)
+    dt = fmin(dt, sqrt(2.0 * reach / g));
+  if (md->blade && md->blade_v > 0.0)
+    dt = fmin(dt, reach / md->blade_v);
+  /* no more than doubling per step: one quiet step does not license a jump */
+  if (m->last_dt > 0.0)
+    dt = fmin(dt, 2.0 * m->last_dt);
+  return dt;
+}
+
 static double dem_propose_dt(void *self, const slsdem_host *host, double t) {
   (void)t;
   dem_module *m = self;
@@ -273,11 +355,18 @@ static double dem_propose_dt(void *self, const slsdem_host *host, double t) {
   bind(m, host, &a);
   if (a.n == 0)
     return INFINITY;
+  refresh_radii(m, &a);
+  if (m->adaptive && m->have_report)
+    return adaptive_dt(m);
+  /* fixed steps, and the first step after a wake (no report yet): the
+   * collision time at the characteristic speed, twice the fastest particle,
+   * or the speed the overlaps present would give */
   double v = fmax(m->impact_speed, 2.0 * m->max_speed_seen);
-  /* overlaps present now (an insertion with overlaps) set the speed too */
-  double ov = fmax(m->last_overlap_rel, sd_dem_max_overlap(&m->model, &a));
-  v = fmax(v, sd_dem_overlap_speed(&m->model, &a, ov));
-  return sd_dem_stable_dt(&m->model, &a, v, m->fraction_collision, m->fraction_rayleigh);
+  double ov = m->last_overlap_rel;
+  if (!m->have_report) /* after a wake or an insertion: look at the overlaps now */
+    ov = fmax(ov, sd_dem_max_overlap(&m->model, &a));
+  v = fmax(v, sd_dem_overlap_speed_for(&m->model, m->rmin, ov));
+  return sd_dem_stable_dt_for(&m->model, m->rmin, v, m->fraction_collision, m->fraction_rayleigh);
 }
 
 static int dem_setup(void *self, const slsdem_host *host) {
@@ -293,6 +382,9 @@ static void wake(dem_module *m, const slsdem_host *host) {
   m->scratch.primed = 0;                      /* velocities are taken as full-step values */
   m->steps_since_freeze = m->freeze_interval; /* re-evaluate at once */
   m->model.blade_x = m->blade_start;          /* a new sweep */
+  m->have_report = 0;                         /* new grains: look at them first */
+  m->quiet_checks = 0;
+  m->last_dt = 0.0;
   host->set_active(host->ctx, 1);
 }
 
@@ -337,6 +429,9 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     m->steps_since_freeze = 0;
   }
   m->max_speed_seen = fmax(m->max_speed_seen, rep.max_speed);
+  m->last = rep;
+  m->last_dt = step->dt;
+  m->have_report = 1;
   m->last_ke = rep.kinetic / (double)a.n;
   m->last_force_ratio = rep.force_ratio;
   m->last_overlap_rel = rep.max_overlap_rel;
@@ -367,7 +462,13 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     double t = step->t + step->dt;
     /* a sweeping blade keeps the bed awake until it has crossed the domain */
     int sweeping = m->model.blade && m->model.blade_v > 0.0 && m->model.blade_x < m->model.hi[0];
-    if (!sweeping && m->last_ke < m->settle_energy && m->last_force_ratio < m->settle_force_ratio) {
+    int quiet =
+        !sweeping && m->last_ke < m->settle_energy && m->last_force_ratio < m->settle_force_ratio;
+    /* two quiet checks in a row: one can fall on the turning point of a
+     * collision, where the kinetic energy passes through zero */
+    m->quiet_checks = quiet ? m->quiet_checks + 1 : 0;
+    if (m->quiet_checks >= 2) {
+      m->quiet_checks = 0;
       m->settled_count++;
       host->metric_set(ctx, "settle_time", t - m->wake_time, "s");
       host->log(ctx, SLSDEM_LOG_INFO, "bed settled: going dormant until the next layer");
@@ -380,9 +481,6 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     }
     host->series_add(ctx, "kinetic_energy_per_particle", m->last_ke, "J");
     host->series_add(ctx, "force_ratio", m->last_force_ratio, "1");
-    if (getenv("DEM_DEBUG"))
-      fprintf(stderr, "t=%g ke=%g ratio=%g vmax=%g\n", t, m->last_ke, m->last_force_ratio,
-              rep.max_speed);
   }
   return SLSDEM_OK;
 }
@@ -391,7 +489,10 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
 typedef struct dem_saved {
   double wake_time, last_ke, last_force_ratio, max_speed_seen, dt_prev;
   int64_t steps, removed, settled_count, frozen_now, steps_since_freeze;
-  int32_t primed;
+  int32_t primed, have_report;
+  int64_t quiet_checks;
+  sd_dem_report last; /* the adaptive proposal's input */
+  double last_dt;
 } dem_saved;
 
 static int dem_save(void *self, const slsdem_host *host) {
@@ -409,6 +510,10 @@ static int dem_save(void *self, const slsdem_host *host) {
   s.frozen_now = m->frozen_now;
   s.steps_since_freeze = m->steps_since_freeze;
   s.primed = m->scratch.primed;
+  s.have_report = m->have_report;
+  s.quiet_checks = m->quiet_checks;
+  s.last = m->last;
+  s.last_dt = m->last_dt;
   return host->state_write(host->ctx, "state", &s, sizeof s);
 }
 
@@ -429,6 +534,10 @@ static int dem_load(void *self, const slsdem_host *host) {
   m->steps_since_freeze = s.steps_since_freeze;
   m->last_force_ratio = s.last_force_ratio;
   m->scratch.primed = s.primed;
+  m->have_report = s.have_report;
+  m->quiet_checks = s.quiet_checks;
+  m->last = s.last;
+  m->last_dt = s.last_dt;
   return 0;
 }
 
@@ -452,7 +561,7 @@ static const slsdem_module_descriptor dem_descriptor = {
     .version = "1.0.0",
     .summary = "granular dynamics: Hertz-Tsuji or linear contacts, friction, walls, gravity",
     .rate = SLSDEM_RATE_SUBCYCLE,
-    .flags = 0,
+    .flags = SLSDEM_MODULE_ADAPTIVE_SUBSTEPS,
     .params = dem_params,
     .n_params = SLSDEM_COUNT(dem_params),
     .material_props = dem_material_props,

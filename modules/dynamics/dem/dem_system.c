@@ -1038,15 +1038,22 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   return 0;
 }
 
-double sd_dem_stable_dt(const sd_dem_model *m, const sd_dem_arrays *a, double v_impact,
-                        double fraction_collision, double fraction_rayleigh) {
+void sd_dem_min_radii(const sd_dem_model *m, const sd_dem_arrays *a, double *rmin) {
+  for (int32_t k = 0; k < m->n_materials; k++)
+    rmin[k] = INFINITY;
+  for (size_t i = 0; i < a->n; i++) {
+    int32_t k = a->mat[i];
+    if (k >= 0 && k < m->n_materials && a->r[i] < rmin[k])
+      rmin[k] = a->r[i];
+  }
+}
+
+double sd_dem_stable_dt_for(const sd_dem_model *m, const double *rmin_of, double v_impact,
+                            double fraction_collision, double fraction_rayleigh) {
   double best = INFINITY;
   /* the smallest particle of each material sets its limits */
   for (int32_t k = 0; k < m->n_materials; k++) {
-    double rmin = INFINITY;
-    for (size_t i = 0; i < a->n; i++)
-      if (a->mat[i] == k && a->r[i] < rmin)
-        rmin = a->r[i];
+    double rmin = rmin_of[k];
     if (!isfinite(rmin) || !(rmin > 0.0))
       continue;
     double mass = sd_dem_mass(m, rmin, k), m_star = 0.5 * mass, r_star = 0.5 * rmin;
@@ -1061,8 +1068,9 @@ double sd_dem_stable_dt(const sd_dem_model *m, const sd_dem_arrays *a, double v_
       double kw = sd_dem_hertz_stiffness(w->e_star, rmin);
       t = fmin(t, fraction_collision * sd_dem_hertz_contact_time(mass, kw, v_impact));
       const sd_dem_material *mt = &m->mat[k];
-      t = fmin(t, fraction_rayleigh *
-                      sd_dem_rayleigh_time(rmin, mt->density, mt->youngs, mt->poisson));
+      if (isfinite(fraction_rayleigh))
+        t = fmin(t, fraction_rayleigh *
+                        sd_dem_rayleigh_time(rmin, mt->density, mt->youngs, mt->poisson));
     } else {
       double w0 = sqrt(m->linear_k / m_star);
       double z = m->linear_c / (2.0 * sqrt(m_star * m->linear_k));
@@ -1076,6 +1084,15 @@ double sd_dem_stable_dt(const sd_dem_model *m, const sd_dem_arrays *a, double v_
     best = fmin(best, t);
   }
   return best;
+}
+
+double sd_dem_stable_dt(const sd_dem_model *m, const sd_dem_arrays *a, double v_impact,
+                        double fraction_collision, double fraction_rayleigh) {
+  double rmin[64];
+  if (m->n_materials > 64)
+    return NAN;
+  sd_dem_min_radii(m, a, rmin);
+  return sd_dem_stable_dt_for(m, rmin, v_impact, fraction_collision, fraction_rayleigh);
 }
 
 double sd_dem_max_overlap(const sd_dem_model *m, const sd_dem_arrays *a) {
@@ -1101,15 +1118,12 @@ double sd_dem_max_overlap(const sd_dem_model *m, const sd_dem_arrays *a) {
   return worst;
 }
 
-double sd_dem_overlap_speed(const sd_dem_model *m, const sd_dem_arrays *a, double overlap_rel) {
+double sd_dem_overlap_speed_for(const sd_dem_model *m, const double *rmin_of, double overlap_rel) {
   if (m->law != SD_DEM_HERTZ || !(overlap_rel > 0.0))
     return 0.0;
   double v = 0.0;
   for (int32_t k = 0; k < m->n_materials; k++) {
-    double rmin = INFINITY;
-    for (size_t i = 0; i < a->n; i++)
-      if (a->mat[i] == k && a->r[i] < rmin)
-        rmin = a->r[i];
+    double rmin = rmin_of[k];
     if (!isfinite(rmin))
       continue;
     double m_star = 0.5 * sd_dem_mass(m, rmin, k), r_star = 0.5 * rmin;
@@ -1119,6 +1133,14 @@ double sd_dem_overlap_speed(const sd_dem_model *m, const sd_dem_arrays *a, doubl
     v = fmax(v, sqrt(2.0 * energy / m_star));
   }
   return v;
+}
+
+double sd_dem_overlap_speed(const sd_dem_model *m, const sd_dem_arrays *a, double overlap_rel) {
+  double rmin[64];
+  if (m->n_materials > 64)
+    return NAN;
+  sd_dem_min_radii(m, a, rmin);
+  return sd_dem_overlap_speed_for(m, rmin, overlap_rel);
 }
 
 size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double depth, double column,

@@ -117,6 +117,14 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
  * fraction_collision x the linear contact time (linear law). */
 double sd_dem_stable_dt(const sd_dem_model *m, const sd_dem_arrays *a, double v_impact,
                         double fraction_collision, double fraction_rayleigh);
+/* The same from the smallest radius of each material (rmin[n_materials],
+ * INFINITY where a material has no particle; sd_dem_min_radii fills it), so
+ * that a proposal made at every sub-step costs O(materials). A non-finite
+ * fraction_rayleigh means no Rayleigh cap. */
+void sd_dem_min_radii(const sd_dem_model *m, const sd_dem_arrays *a, double *rmin);
+double sd_dem_stable_dt_for(const sd_dem_model *m, const double *rmin, double v_impact,
+                            double fraction_collision, double fraction_rayleigh);
+double sd_dem_overlap_speed_for(const sd_dem_model *m, const double *rmin, double overlap_rel);
 /* Speed a Hertz pair of the smallest particles would reach from an overlap of
  * overlap_rel x their radius (energy 8/15 E* sqrt(R*) delta^(5/2) = m* v^2/2):
  * after an insertion with overlaps, the step must follow it. */

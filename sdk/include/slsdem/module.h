@@ -56,7 +56,12 @@ enum slsdem_module_flags {
    * step so the step can be retried with a smaller dt. */
   SLSDEM_MODULE_MAY_RETRY = 1u << 0,
   /* Starts inactive (dormant) until it calls set_active(1), e.g. on an event. */
-  SLSDEM_MODULE_START_DORMANT = 1u << 1
+  SLSDEM_MODULE_START_DORMANT = 1u << 1,
+  /* (ABI 1.2) A SUBCYCLE module whose propose_dt is asked again before each
+   * sub-step: the sub-steps of a macro step then follow the state (a contact
+   * step that grows while grains fly free and shrinks as they land). Each
+   * proposal must be cheap (O(1)): it is called once per sub-step. */
+  SLSDEM_MODULE_ADAPTIVE_SUBSTEPS = 1u << 2
 };
 
 typedef int (*slsdem_phase_fn)(void *self, const slsdem_host *host, const slsdem_step *step);
