@@ -85,6 +85,7 @@ static void throughput(long steps, int only_one) {
         dem_world w;
         lattice_bed(&w, shapes[s][0], shapes[s][1], 0.5);
         w.model.threads = threads;
+        w.continuous = 1; /* as the module's sub-steps: nothing else writes between steps */
         sd_dem_arrays a;
         world_arrays(&w, &a);
         double dt = sd_dem_stable_dt(&w.model, &a, 1.0, 0.01, 0.2);

@@ -44,6 +44,7 @@ typedef struct dem_module {
   int64_t steps, removed, settled_count, frozen_now;
   int64_t steps_since_freeze;
   int64_t quiet_checks; /* consecutive macro steps that met the settle test */
+  int rows_changed;     /* this module changed rows after its last step */
   int64_t *rows;        /* scratch for removals */
   size_t rows_cap;
 } dem_module;
@@ -406,6 +407,11 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     return SLSDEM_OK;
   if (m->model.blade)
     m->model.blade_x = m->blade_start + m->model.blade_v * (step->t - m->wake_time);
+  /* within a macro step no other module runs between two sub-steps: the
+   * rows are as the last sub-step left them unless this module changed them
+   * (removals, freezing) or the blade moved */
+  a.continues = step->substep > 0 && !m->rows_changed && !m->model.blade;
+  m->rows_changed = 0;
   sd_dem_report rep;
   int rc = sd_dem_step(&m->model, &a, &m->scratch, step->dt, 0, &rep);
   if (rc) {
@@ -426,6 +432,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
       dmin = fmin(dmin, 2.0 * a.r[i]);
     m->frozen_now = (int64_t)sd_dem_update_frozen(&m->model, &a, m->freeze_depth * dmin, 2.0 * dmin,
                                                   m->freeze_speed);
+    m->rows_changed = 1;
     m->steps_since_freeze = 0;
   }
   m->max_speed_seen = fmax(m->max_speed_seen, rep.max_speed);
@@ -455,6 +462,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
       return rc;
     }
     m->removed += (int64_t)k;
+    m->rows_changed = 1;
   }
 
   /* settling: only on the last sub-step of a macro step */

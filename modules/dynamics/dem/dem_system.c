@@ -869,9 +869,18 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   step_stats st;
   stats_init(&st);
 
-  /* 1. packed rows, predicted velocities, gravity and walls (per particle) */
+  /* 1. packed rows, predicted velocities, gravity and walls (per particle),
+   * unless the last step prepared them */
   double wall_e = 0.0;
-  if (par_particles) {
+  const int reuse = a->continues && s->prepared && s->prepared_n == n;
+  if (reuse) {
+    st.max_ov = s->pre_max_ov;
+    st.v_eq2 = s->pre_v_eq2;
+    st.approach_v = s->pre_approach_v;
+    st.approach_t = s->pre_approach_t;
+    st.contacts = s->pre_contacts;
+    wall_e = s->pre_wall_e;
+  } else if (par_particles) {
 #pragma omp parallel num_threads(nthreads)
     {
       step_stats local;
@@ -886,6 +895,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     for (size_t i = 0; i < n; i++)
       wall_e += particle_prepare(m, a, i, half_prev, rot, hist_on, P, F, &st);
   }
+  s->prepared = 0;
 
   /* 2. pair forces, summed in list order after the walls (deterministic and
    * independent of the thread count: parallel runs fill per-pair slots and
@@ -961,6 +971,12 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   size_t moving = 0;
   int bad = 0;
   const double h = 0.5 * dt;
+  /* one thread: prepare the next step's rows in this pass (threads: pass 1
+   * runs in parallel instead) */
+  const int prepare_next = !par_particles;
+  step_stats pre;
+  stats_init(&pre);
+  double pre_wall_e = 0.0;
   for (size_t i = 0; i < n; i++) {
     const double *pk = P + PK * i, *fk = F + FK * i;
     double mi = pk[4], im = 1.0 / mi;
@@ -978,6 +994,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
       if (energies)
         gpe -= mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
+      if (prepare_next)
+        pre_wall_e += particle_prepare(m, a, i, h, rot, hist_on, P, F, &pre);
       continue;
     }
     moving++;
@@ -1020,6 +1038,20 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       a->wy[i] = wy + h * fk[4] * ii;
       a->wz[i] = wz + h * fk[5] * ii;
     }
+    /* the next step's rows, while this particle is in cache (its half_prev
+     * is this step's dt / 2); overwrites pk and fk, read above */
+    if (prepare_next)
+      pre_wall_e += particle_prepare(m, a, i, h, rot, hist_on, P, F, &pre);
+  }
+  if (prepare_next) {
+    s->prepared = 1;
+    s->prepared_n = n;
+    s->pre_max_ov = pre.max_ov;
+    s->pre_v_eq2 = pre.v_eq2;
+    s->pre_approach_v = pre.approach_v;
+    s->pre_approach_t = pre.approach_t;
+    s->pre_contacts = pre.contacts;
+    s->pre_wall_e = pre_wall_e;
   }
   rep->kinetic = ke;
   rep->max_speed = sqrt(vmax2);

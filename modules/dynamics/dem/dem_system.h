@@ -64,6 +64,12 @@ typedef struct sd_dem_arrays {
   size_t n_pairs;
   const slsdem_pair *pairs;
   double *hx, *hy, *hz; /* tangential history per pair, NULL when off */
+  /* 1: the caller guarantees that the particles and every field above are as
+   * the last sd_dem_step left them (same rows in the same order, nothing
+   * written since; the pair list may have been rebuilt). The step then uses
+   * the rows the last step prepared for it at its end (bit for bit what it
+   * would prepare itself) and skips one pass over the particles. */
+  int continues;
 } sd_dem_arrays;
 
 /* Scratch owned by the caller (grows as needed), and the integrator state. */
@@ -74,6 +80,11 @@ typedef struct sd_dem_scratch {
                  predicted velocity and spin, half-step velocity and spin (24) */
   double *fk; /* per particle force and torque accumulators (8) */
   size_t cap_pairs, cap_particles, cap_pe, cap_fk;
+  /* rows prepared for the next step (see sd_dem_arrays.continues) */
+  int prepared;
+  size_t prepared_n;
+  double pre_max_ov, pre_v_eq2, pre_approach_v, pre_approach_t, pre_wall_e;
+  long long pre_contacts;
   int primed;     /* 0: the velocities are full-step (start or restart) */
   double dt_prev; /* s */
 } sd_dem_scratch;

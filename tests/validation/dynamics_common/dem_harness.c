@@ -128,8 +128,10 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   }
   sd_dem_arrays a;
   world_arrays(w, &a);
+  a.continues = w->continuous && !w->rows_changed;
   if ((rc = sd_dem_step(&w->model, &a, &w->scratch, dt, energies, rep)) != 0)
     return rc;
+  w->rows_changed = 0;
   w->steps++;
   int64_t *rows = malloc((a.n + 1) * sizeof *rows);
   size_t k = sd_dem_outside_open(&w->model, &a, rows);
@@ -140,6 +142,7 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
     sd_particles_compact(&w->p, rm);
     free(rm);
     w->removed += (int64_t)k;
+    w->rows_changed = 1;
   }
   free(rows);
   return 0;

@@ -18,6 +18,10 @@ typedef struct dem_world {
   sd_dem_material mat[4];
   sd_dem_scratch scratch;
   int64_t steps, removed;
+  /* 1: nothing outside world_step writes the particles between steps, so the
+   * kernel may reuse the rows it prepared (sd_dem_arrays.continues) */
+  int continuous;
+  int rows_changed; /* the last step removed particles */
 } dem_world;
 
 /* Scene: box lo..hi with the given boundaries, gravity gz along z. */

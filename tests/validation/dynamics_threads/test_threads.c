@@ -1,6 +1,8 @@
 /* The contact loop gives the same bits with one thread and with two: the
  * threaded loop computes each pair into its own slot and the slots are summed
- * in list order, as the one-thread loop sums them. A disordered, colliding
+ * in list order, as the one-thread loop sums them. And the same bits whether
+ * a step prepares its own particle rows or reuses those the last step
+ * prepared at its end (sd_dem_arrays.continues). A disordered, colliding
  * bed of 9216 grains (above the sizes at which the loops are threaded), with
  * friction, tangential history and rotation, run 300 steps both ways. */
 #include "../dynamics_common/dem_harness.h"
@@ -9,7 +11,7 @@
 #include <slsdem/random.h>
 #include <string.h>
 
-static void run(int threads, int law, size_t *n_out, double **state) {
+static void run(int threads, int continuous, int law, size_t *n_out, double **state) {
   const double r = 25e-6, a = 1.995 * r; /* 0.25 % overlaps on a lattice */
   const int nx = 24, nz = 16;
   double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 8) * a};
@@ -19,6 +21,7 @@ static void run(int threads, int law, size_t *n_out, double **state) {
   w.mat[0].friction = 0.5;
   world_prepare(&w);
   w.model.threads = threads;
+  w.continuous = continuous;
   for (int k = 0; k < nz; k++)
     for (int j = 0; j < nx; j++)
       for (int i = 0; i < nx; i++)
@@ -46,26 +49,36 @@ static void run(int threads, int law, size_t *n_out, double **state) {
     for (int c = 0; c < 3; c++)
       memcpy(*state + (size_t)(3 * f + c) * n, world_real(&w, names[f], c), n * sizeof(double));
   *n_out = n;
-  printf("law %d, %d thread(s): %zu grains, %zu pairs listed, %lld contacts at the end\n", law,
-         threads, n, w.pairs.set.n, rep.contacts);
+  printf("law %d, %d thread(s), rows %s: %zu grains, %zu pairs listed, %lld contacts at the end\n",
+         law, threads, continuous ? "reused" : "prepared each step", n, w.pairs.set.n,
+         rep.contacts);
   world_free(&w);
+}
+
+static int count_differences(const double *a, const double *b, size_t n) {
+  size_t differ = 0;
+  for (size_t k = 0; k < n; k++)
+    differ += memcmp(&a[k], &b[k], sizeof(double)) != 0;
+  return (int)differ;
 }
 
 int main(void) {
   for (int law = 0; law < 2; law++) {
-    size_t n1, n2;
-    double *s1, *s2;
-    run(1, law, &n1, &s1);
-    run(2, law, &n2, &s2);
-    CHECK(n1 == n2);
-    size_t differ = 0;
-    for (size_t k = 0; k < 12 * n1; k++)
-      differ += memcmp(&s1[k], &s2[k], sizeof(double)) != 0;
-    printf("law %d: %zu of %zu state values differ between 1 and 2 threads\n", law, differ,
-           12 * n1);
-    CHECK(differ == 0);
+    size_t n1, n2, n3;
+    double *s1, *s2, *s3;
+    run(1, 0, law, &n1, &s1);
+    run(2, 0, law, &n2, &s2);
+    run(1, 1, law, &n3, &s3);
+    CHECK(n1 == n2 && n1 == n3);
+    int d12 = count_differences(s1, s2, 12 * n1), d13 = count_differences(s1, s3, 12 * n1);
+    printf("law %d: %d of %zu state values differ between 1 and 2 threads, %d between prepared "
+           "and reused rows\n",
+           law, d12, 12 * n1, d13);
+    CHECK(d12 == 0);
+    CHECK(d13 == 0);
     free(s1);
     free(s2);
+    free(s3);
   }
   return sd_test_finish("validation_dynamics_threads");
 }
