@@ -225,19 +225,29 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
    * the next check is taken off, so that no pair can close its gap between
    * two checks */
   double limit = 0.5 * nb->skin - nb->disp_growth;
-  double dmax = 0.0;
+  double limit2 = limit > 0.0 ? limit * limit : -1.0;
+  double dmax2 = 0.0, dmax = 0.0;
   for (size_t i = 0; i < v.n; i++) {
     if (v.id[i] != nb->id0[i])
       return 1;
     double dx = min_image(v.x[i] - nb->x0[i], nb->length[0], nb->periodic[0]);
     double dy = min_image(v.y[i] - nb->y0[i], nb->length[1], nb->periodic[1]);
     double dz = min_image(v.z[i] - nb->z0[i], nb->length[2], nb->periodic[2]);
-    double grow_r = fmax(0.0, v.r[i] - nb->r0[i]);
-    double d = sqrt(dx * dx + dy * dy + dz * dz) + grow_r;
-    if (!(d <= limit)) /* NaN positions also force a rebuild */
-      return 1;
-    dmax = d > dmax ? d : dmax;
+    double d2 = dx * dx + dy * dy + dz * dz;
+    double grow_r = v.r[i] - nb->r0[i];
+    if (grow_r > 0.0) { /* rare: a growing grain (sintering) */
+      double d = sqrt(d2) + grow_r;
+      if (!(d <= limit)) /* NaN positions also force a rebuild */
+        return 1;
+      dmax = d > dmax ? d : dmax;
+    } else {
+      /* squared distances: no square root per particle */
+      if (!(d2 <= limit2))
+        return 1;
+      dmax2 = d2 > dmax2 ? d2 : dmax2;
+    }
   }
+  dmax = fmax(dmax, sqrt(dmax2));
   nb->disp_growth = fmax(0.0, dmax - nb->disp_last);
   nb->disp_last = dmax;
   return 0;

@@ -43,9 +43,10 @@ typedef struct dem_module {
   double max_speed_seen;   /* m/s, since the wake */
   int64_t steps, removed, settled_count, frozen_now;
   int64_t steps_since_freeze;
-  int64_t quiet_checks; /* consecutive macro steps that met the settle test */
-  int rows_changed;     /* this module changed rows after its last step */
-  int64_t *rows;        /* scratch for removals */
+  int64_t quiet_checks;  /* consecutive macro steps that met the settle test */
+  int rows_changed;      /* this module changed rows after its last step */
+  double particle_steps; /* sum over steps of the particles integrated (not frozen) */
+  int64_t *rows;         /* scratch for removals */
   size_t rows_cap;
 } dem_module;
 
@@ -412,6 +413,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
    * (removals, freezing) or the blade moved */
   a.continues = step->substep > 0 && !m->rows_changed && !m->model.blade;
   m->rows_changed = 0;
+  a.no_balance = step->substep != step->nsub - 1; /* the settle test reads it on the last */
   sd_dem_report rep;
   int rc = sd_dem_step(&m->model, &a, &m->scratch, step->dt, 0, &rep);
   if (rc) {
@@ -419,6 +421,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     return rc;
   }
   m->steps++;
+  m->particle_steps += (double)rep.n_moving;
   if (rep.nonfinite) {
     host->report(ctx, SLSDEM_ERR_NUMERIC, "non-finite force or velocity",
                  "a contact produced an infinite or NaN force",
@@ -499,6 +502,7 @@ typedef struct dem_saved {
   int64_t steps, removed, settled_count, frozen_now, steps_since_freeze;
   int32_t primed, have_report;
   int64_t quiet_checks;
+  double particle_steps;
   sd_dem_report last; /* the adaptive proposal's input */
   double last_dt;
 } dem_saved;
@@ -520,6 +524,7 @@ static int dem_save(void *self, const slsdem_host *host) {
   s.primed = m->scratch.primed;
   s.have_report = m->have_report;
   s.quiet_checks = m->quiet_checks;
+  s.particle_steps = m->particle_steps;
   s.last = m->last;
   s.last_dt = m->last_dt;
   return host->state_write(host->ctx, "state", &s, sizeof s);
@@ -544,6 +549,7 @@ static int dem_load(void *self, const slsdem_host *host) {
   m->scratch.primed = s.primed;
   m->have_report = s.have_report;
   m->quiet_checks = s.quiet_checks;
+  m->particle_steps = s.particle_steps;
   m->last = s.last;
   m->last_dt = s.last_dt;
   return 0;
@@ -553,6 +559,7 @@ static int dem_finish(void *self, const slsdem_host *host) {
   dem_module *m = self;
   slsdem_host_ctx *ctx = host->ctx;
   host->metric_set(ctx, "steps", (double)m->steps, "1");
+  host->metric_set(ctx, "particle_steps", m->particle_steps, "1");
   host->metric_set(ctx, "removed", (double)m->removed, "1");
   host->metric_set(ctx, "kinetic_energy_per_particle", m->last_ke, "J");
   host->metric_set(ctx, "max_speed", m->max_speed_seen, "m/s");

@@ -221,16 +221,27 @@ static inline void rolling_torque(double mu_r, double r_star, double fn, const d
   t[2] = s * wrel[2];
 }
 
-/* Per-particle scratch rows of the step (PK doubles each): a packed copy of
- * what the pair loop reads, so that a pair touches two or three cache lines
- * per particle instead of one line in each of sixteen arrays. */
+/* Per-particle scratch rows of the step (PK doubles each, two cache lines): a
+ * packed copy of what the pair loop reads for every listed pair, so that a
+ * pair touches two lines per particle instead of one line in each of ten
+ * arrays. The half-step velocities, which only contacts with history read,
+ * stay in the fields. */
 enum {
-  PK = 24,
-  PK_X = 0,   /* x, y, z, r, mass, material, frozen */
-  PK_VP = 8,  /* predicted full-step velocity (3) and spin (3) */
-  PK_VH = 16, /* half-step velocity and spin: the last drift (history slip) */
-  FK = 8      /* per-particle force (3) and torque (3) accumulators */
+  PK = 16,
+  PK_X = 0,  /* x, y, z, r, mass, material, frozen */
+  PK_VP = 8, /* predicted full-step velocity (3) and spin (3) */
+  FK = 8     /* per-particle force (3) and torque (3) accumulators */
 };
+
+/* Half-step velocity (3) and spin (3) of row i: the last drift (history slip). */
+static inline void half_step_motion(const sd_dem_arrays *a, size_t i, int rot, double u[6]) {
+  u[0] = a->vx[i];
+  u[1] = a->vy[i];
+  u[2] = a->vz[i];
+  u[3] = rot ? a->wx[i] : 0.0;
+  u[4] = rot ? a->wy[i] : 0.0;
+  u[5] = rot ? a->wz[i] : 0.0;
+}
 
 /* The constants of the last pair seen (monodisperse beds reuse them). */
 typedef struct pair_memo {
@@ -292,10 +303,10 @@ static inline void note_approach(step_stats *st, double dx, double dy, double dz
 
 /* One listed pair: 1 and the force on i, the torques on i and j in out[9]
  * and the stored energy in *e when in contact; 0 when not (out untouched). */
-static inline int pair_kernel(const sd_dem_model *m, const double *P, size_t i, size_t j,
-                              double *hx, double *hy, double *hz, size_t q, double dt_hist, int rot,
-                              int approach, pair_memo *memo, step_stats *st, double out[9],
-                              double *e) {
+static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, const double *P,
+                              size_t i, size_t j, double *hx, double *hy, double *hz, size_t q,
+                              double dt_hist, int rot, int approach, pair_memo *memo,
+                              step_stats *st, double out[9], double *e) {
   const double *pi = P + PK * i, *pj = P + PK * j;
   double dx = slsdem_min_image(pj[0] - pi[0], m->length[0], m->periodic[0]);
   double dy = slsdem_min_image(pj[1] - pi[1], m->length[1], m->periodic[1]);
@@ -345,7 +356,10 @@ static inline int pair_kernel(const sd_dem_model *m, const double *P, size_t i, 
   if (hp && dt_hist > 0.0) {
     /* v_{n-1/2}: the velocities the last drift used */
     double us[3];
-    contact_point_velocity(pi + PK_VH, pj + PK_VH, li, lj, nv, rot, us);
+    double ui[6], uj[6];
+    half_step_motion(a, i, rot, ui);
+    half_step_motion(a, j, rot, uj);
+    contact_point_velocity(ui, uj, li, lj, nv, rot, us);
     for (int c = 0; c < 3; c++)
       slip[c] = us[c] * dt_hist;
   }
@@ -398,7 +412,7 @@ static inline int pair_kernel(const sd_dem_model *m, const double *P, size_t i, 
 /* Gravity, walls and blade of particle i into F (force, torque); fills its
  * packed row. Returns the elastic energy stored in its wall contacts. */
 static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
-                                      double half_prev, int rot, int hist_on, double *P, double *F,
+                                      double half_prev, int rot, double *P, double *F,
                                       step_stats *st) {
   double *pk = P + PK * i, *fk = F + FK * i;
   double ri = a->r[i];
@@ -421,15 +435,6 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
     v[5] = a->wz[i] + half_prev * a->tz[i] * ii;
   } else
     v[3] = v[4] = v[5] = 0.0;
-  if (hist_on) {
-    double *u = pk + PK_VH;
-    u[0] = a->vx[i];
-    u[1] = a->vy[i];
-    u[2] = a->vz[i];
-    u[3] = rot ? a->wx[i] : 0.0;
-    u[4] = rot ? a->wy[i] : 0.0;
-    u[5] = rot ? a->wz[i] : 0.0;
-  }
   double f[3] = {mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2]};
   double t[3] = {0.0, 0.0, 0.0};
   double wall_e = 0.0;
@@ -838,7 +843,10 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
       b->hx[k] = a->hx[q];
       b->hy[k] = a->hy[q];
       b->hz[k] = a->hz[q];
-      gather_motion(b->u, b->ui, b->uj, k, pi + PK_VH, pj + PK_VH, rot);
+      double ui[6], uj[6];
+      half_step_motion(a, i, rot, ui);
+      half_step_motion(a, j, rot, uj);
+      gather_motion(b->u, b->ui, b->uj, k, ui, uj, rot);
     }
     if (b->n == CB)
       block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
@@ -849,7 +857,7 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
                 sd_dem_report *rep) {
   size_t n = a->n, np = a->n_pairs;
-  const int rot = m->rotation, hist_on = a->hx != NULL;
+  const int rot = m->rotation;
   const int approach = 1;
   const int nthreads = m->threads > 0 ? m->threads : 1;
   const int par_particles = nthreads > 1 && n > 8192 && !energies;
@@ -887,13 +895,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       stats_init(&local);
 #pragma omp for schedule(static)
       for (size_t i = 0; i < n; i++)
-        (void)particle_prepare(m, a, i, half_prev, rot, hist_on, P, F, &local);
+        (void)particle_prepare(m, a, i, half_prev, rot, P, F, &local);
 #pragma omp critical
       stats_merge(&st, &local);
     }
   } else {
     for (size_t i = 0; i < n; i++)
-      wall_e += particle_prepare(m, a, i, half_prev, rot, hist_on, P, F, &st);
+      wall_e += particle_prepare(m, a, i, half_prev, rot, P, F, &st);
   }
   s->prepared = 0;
 
@@ -927,7 +935,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
           double e = 0.0;
           size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
           double *out = pf + 9 * q;
-          if (!pair_kernel(m, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo,
+          if (!pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo,
                            &local, out, &e))
             for (int c = 0; c < 9; c++)
               out[c] = 0.0;
@@ -955,8 +963,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     for (size_t q = 0; q < np; q++) {
       double e = 0.0;
       size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-      if (pair_kernel(m, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo, &st, out,
-                      &e)) {
+      if (pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo, &st,
+                      out, &e)) {
         add_pair(F, i, j, out, rot);
         pair_e += e;
       }
@@ -995,12 +1003,12 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       if (energies)
         gpe -= mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
       if (prepare_next)
-        pre_wall_e += particle_prepare(m, a, i, h, rot, hist_on, P, F, &pre);
+        pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
       continue;
     }
     moving++;
-    if (g_norm > 0.0) /* each grain counts at most 1: a few ringing rattlers do not
-                         outweigh a static bed */
+    if (g_norm > 0.0 && !a->no_balance) /* each grain counts at most 1: a few ringing rattlers
+                                           do not outweigh a static bed */
       fratio += fmin(1.0, sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm);
     double vx = a->vx[i] + half_prev * fk[0] * im;
     double vy = a->vy[i] + half_prev * fk[1] * im;
@@ -1041,7 +1049,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     /* the next step's rows, while this particle is in cache (its half_prev
      * is this step's dt / 2); overwrites pk and fk, read above */
     if (prepare_next)
-      pre_wall_e += particle_prepare(m, a, i, h, rot, hist_on, P, F, &pre);
+      pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
   }
   if (prepare_next) {
     s->prepared = 1;
@@ -1256,6 +1264,11 @@ size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double dept
 
 size_t sd_dem_outside_open(const sd_dem_model *m, const sd_dem_arrays *a, int64_t *rows) {
   size_t k = 0;
+  int any_open = 0;
+  for (int ax = 0; ax < 3; ax++)
+    any_open |= !m->periodic[ax] && !m->wall[ax];
+  if (!any_open)
+    return 0;
   for (size_t i = 0; i < a->n; i++) {
     double p[3] = {a->x[i], a->y[i], a->z[i]};
     int out = 0;

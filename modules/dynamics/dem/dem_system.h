@@ -70,6 +70,8 @@ typedef struct sd_dem_arrays {
    * the rows the last step prepared for it at its end (bit for bit what it
    * would prepare itself) and skips one pass over the particles. */
   int continues;
+  /* 1: the caller does not need sd_dem_report.force_ratio from this step */
+  int no_balance;
 } sd_dem_arrays;
 
 /* Scratch owned by the caller (grows as needed), and the integrator state. */
