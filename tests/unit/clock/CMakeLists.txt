@@ -1,7 +1,7 @@
 # Event-clock tests: fixture modules built into their own folder, loaded by the test.
 set(fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
 set(kind 1)
-foreach(name test.subcycle test.macro test.slow test.retry test.nan)
+foreach(name test.subcycle test.macro test.slow test.retry test.nan test.adaptive)
   slsdem_add_module(${name} SOURCES clock_fixture.c NO_INSTALL)
   target_compile_definitions(${SLSDEM_LAST_MODULE_TARGET} PRIVATE CLOCK_FIXTURE=${kind})
   set_target_properties(${SLSDEM_LAST_MODULE_TARGET} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${fixture_dir})

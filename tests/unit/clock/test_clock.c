@@ -1,8 +1,10 @@
-/* Event clock: sub-cycling, exact event times, slow modules, retries.
+/* Event clock: sub-cycling (equal and adaptive sub-steps), exact event times,
+ * slow modules, retries.
  * Fixture modules (clock_fixture.c) record what the clock did to them. */
 #include "loader.h"
 #include "sd_test.h"
 #include "sim.h"
+#include <float.h>
 #include <string.h>
 
 static double metric(sd_sim *s, const char *name) {
@@ -52,6 +54,25 @@ static int run_modules(sd_loader *l, const char *const *names, size_t n, double 
   return rc;
 }
 
+/* One module alone, macro steps of 1 us up to end. */
+typedef struct one_run {
+  sd_sim s;
+  sd_pipeline p;
+  sd_module_cfg cfg[1];
+  sd_diag d;
+} one_run;
+
+static int run_one(sd_loader *l, const char *name, double end, one_run *r) {
+  memset(r, 0, sizeof *r);
+  const char *names[] = {name};
+  return run_modules(l, names, 1, end, 1e-6, &r->s, &r->p, r->cfg, &r->d);
+}
+
+static void one_run_free(one_run *r) {
+  sd_sim_free(&r->s);
+  sd_diag_free(&r->d);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2)
     return 2;
@@ -73,6 +94,10 @@ int main(int argc, char **argv) {
     CHECK(metric(&s, "test.subcycle.dt_over_proposal") <= 1.0 + 1e-12);
     CHECK_REL(metric(&s, "test.subcycle.sum_dt"), 1e-6, 1e-12);
     CHECK(metric(&s, "test.subcycle.gaps") < 1e-12 * 1e-6); /* round-off only */
+    /* without ADAPTIVE_SUBSTEPS: equal sub-steps, one proposal per macro step */
+    CHECK(metric(&s, "test.subcycle.max_dt") - metric(&s, "test.subcycle.min_dt") <=
+          8 * DBL_EPSILON * 1e-9);
+    CHECK(s.inst[0].substeps == 1000);
     sd_sim_free(&s);
     sd_diag_free(&d);
   }
@@ -162,6 +187,60 @@ int main(int argc, char **argv) {
     CHECK(d.text && strstr(d.text, "particle id 0"));
     sd_sim_free(&s);
     sd_diag_free(&d);
+  }
+  /* 6. ADAPTIVE_SUBSTEPS: the proposal is asked before every sub-step and
+   *    changes with t (fixture fx_law: 4 ns, 1 ns from 1.25 us, then growing
+   *    from 2 us), across three macro steps of 1 us. */
+  {
+    /* a constant proposal in the macro step: the even split, 1 us / 4 ns */
+    one_run r;
+    CHECK(run_one(&l, "test.adaptive", 1e-6, &r) == 0);
+    CHECK(metric(&r.s, "test.adaptive.calls") == 250);
+    /* equal but for the rounding of t: each is (end - t) / count */
+    CHECK(metric(&r.s, "test.adaptive.max_dt") - metric(&r.s, "test.adaptive.min_dt") <=
+          8 * DBL_EPSILON * 1e-6);
+    one_run_free(&r);
+  }
+  {
+    one_run r;
+    const double end = 3e-6;
+    CHECK(run_one(&l, "test.adaptive", end, &r) == 0);
+    sd_sim *s = &r.s;
+    CHECK(s->step == 3);
+    double calls = metric(s, "test.adaptive.calls");
+    fprintf(stderr, "adaptive: %.0f sub-steps in %lld macro steps, sub-steps %.4g .. %.4g s\n",
+            calls, (long long)s->step, metric(s, "test.adaptive.min_dt"),
+            metric(s, "test.adaptive.max_dt"));
+    CHECK(metric(s, "test.adaptive.macro_steps") == 3);
+    /* once per sub-step: the first by the step selection, the others by the
+     * sub-stepping, each at the start of its sub-step */
+    CHECK(metric(s, "test.adaptive.proposals") == calls);
+    CHECK(metric(s, "test.adaptive.not_one_proposal") == 0);
+    CHECK(s->inst[0].substeps == (int64_t)calls);
+    /* no sub-step exceeds the proposal made for it (the ceil's 1e-12 margin) */
+    CHECK(metric(s, "test.adaptive.dt_over_last_proposal") <= 1.0 + 1e-12);
+    CHECK(metric(s, "test.adaptive.dt_over_proposal") <= 1.0 + 1e-12);
+    CHECK(s->inst[0].max_subdt_over_proposal <= 1.0 + 1e-12);
+    /* the sub-steps of each macro step sum to it (to the rounding of n
+     * additions to t: sum_error is in those units), and the last lands on its
+     * end within the clock's landing tolerance (a few rounding errors of t) */
+    double tol = 8 * DBL_EPSILON * end;
+    fprintf(stderr, "adaptive: sum error %.3g of n ulps, landing error %.3g s\n",
+            metric(s, "test.adaptive.sum_error"), metric(s, "test.adaptive.landing_error"));
+    CHECK(metric(s, "test.adaptive.sum_error") <= 1.0);
+    CHECK(metric(s, "test.adaptive.landing_error") <= tol);
+    CHECK(metric(s, "test.adaptive.gaps") <= tol);
+    CHECK_REL(metric(s, "test.adaptive.sum_dt"), end, 1e-12);
+    /* substep counts 0, 1, ... from each macro step's start, substep < nsub,
+     * and substep == nsub - 1 exactly on the last sub-step of each */
+    CHECK(metric(s, "test.adaptive.bad_index") == 0);
+    CHECK(metric(s, "test.adaptive.unended") == 0);
+    CHECK(metric(s, "test.adaptive.early_end") == 0);
+    /* the step followed the proposal: 1 ns after the drop, more than 4 ns at
+     * the end (the law reaches 11 ns) */
+    CHECK(metric(s, "test.adaptive.min_dt") <= 1e-9 * (1.0 + 1e-12));
+    CHECK(metric(s, "test.adaptive.max_dt") > 4e-9);
+    one_run_free(&r);
   }
   sd_loader_free(&l);
   return sd_test_finish("unit_clock");
