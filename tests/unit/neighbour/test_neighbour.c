@@ -1,9 +1,11 @@
 /* Neighbour list: the cell search gives exactly the brute-force pair set
  * (polydisperse 10:1, periodic, walled, open, 0/1/2 particles, rows on the
  * periodic boundary); pair fields follow their pair across a rebuild after
- * the rows are permuted and moved; the rebuild criterion. */
+ * the rows are permuted and moved; the rebuild criterion, and that it rebuilds
+ * one step early for grains at constant speed (no pair closes unlisted). */
 #include "pairs.h"
 #include "sd_test.h"
+#include <math.h>
 #include <slsdem/errors.h>
 #include <slsdem/random.h>
 #include <stdlib.h>
@@ -324,11 +326,178 @@ static void test_rebuild_criterion(void) {
   sd_particles_free(&p);
 }
 
+/* Moves every row by its velocity times k (k = -1 undoes k = 1). */
+static void drift(sd_particles *p, const double *vx, const double *vy, const double *vz, double k) {
+  double *x = pos(p)->data[0], *y = pos(p)->data[1], *z = pos(p)->data[2];
+  for (size_t i = 0; i < p->set.n; i++) {
+    x[i] += k * vx[i];
+    y[i] += k * vy[i];
+    z[i] += k * vz[i];
+  }
+}
+
+/* Pairs that overlap after the next drift but are not in the list now: the
+ * contact would start with a pair the step cannot see coming (its approach is
+ * unknown to the step control, and the overlap is a full step deep). */
+static size_t unlisted_next_overlaps(sd_particles *p, const slsdem_scene *sc, const sd_pairs *list,
+                                     const double *vx, const double *vy, const double *vz) {
+  drift(p, vx, vy, vz, 1.0);
+  sd_pairs touch;
+  memset(&touch, 0, sizeof touch);
+  CHECK(sd_neighbour_brute_force(p, sc, 0.0, &touch) == 0);
+  drift(p, vx, vy, vz, -1.0);
+  key *have = sorted_keys(list);
+  size_t missing = 0;
+  for (size_t q = 0; q < touch.set.n; q++) {
+    key k = {touch.gid_lo[q], touch.gid_hi[q]};
+    if (!bsearch(&k, have, list->set.n, sizeof *have, cmp_key))
+      missing++;
+  }
+  free(have);
+  sd_pairs_free(&touch);
+  return missing;
+}
+
+/* A swarm, polydisperse 10:1, in a periodic box, every grain moving by
+ * `step` per step in its own direction, the list checked before each step:
+ * the pairs that overlapped unlisted (and the builds, when asked). */
+static size_t swarm_missed(double skin, double step, int steps, int64_t *builds) {
+  const size_t n = 600;
+  double *v = malloc(3 * n * sizeof *v);
+  slsdem_rng g;
+  slsdem_rng_init(&g, 8, 0, 0);
+  for (size_t i = 0; i < n; i++) {
+    double c = 2.0 * slsdem_rng_u01(&g) - 1.0, phi = 6.283185307179586 * slsdem_rng_u01(&g);
+    double sn = sqrt(1.0 - c * c);
+    v[i] = step * sn * cos(phi);
+    v[n + i] = step * sn * sin(phi);
+    v[2 * n + i] = step * c;
+  }
+  slsdem_scene sc =
+      box(0.4, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC);
+  sd_particles p;
+  sd_particles_init(&p);
+  fill_random(&p, n, &sc, 0.002, 0.0, 31);
+  sd_neighbour nb;
+  sd_neighbour_init(&nb, skin);
+  sd_pairs pr;
+  memset(&pr, 0, sizeof pr);
+  size_t missed = 0;
+  for (int k = 0; k < steps; k++) {
+    if (sd_neighbour_needs_rebuild(&nb, &p))
+      CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+    missed += unlisted_next_overlaps(&p, &sc, &pr, v, v + n, v + 2 * n);
+    drift(&p, v, v + n, v + 2 * n, 1.0);
+  }
+  fprintf(stderr, "swarm at %.3g skin per step: %lld builds in %d steps, %zu pairs missed\n",
+          step / skin, (long long)nb.builds, steps, missed);
+  if (builds)
+    *builds = nb.builds;
+  free(v);
+  sd_pairs_free(&pr);
+  sd_neighbour_free(&nb);
+  sd_particles_free(&p);
+  return missed;
+}
+
+/* Two grains of radius r on the box's centre line along x, a gap apart. */
+static void place_head_on(sd_particles *p, const slsdem_scene *sc, double r, double gap) {
+  size_t first;
+  sd_particles_append(p, 2, &first);
+  for (int i = 0; i < 2; i++) {
+    for (int a = 0; a < 3; a++)
+      sd_field_real(pos(p), a)[first + i] = 0.5 * (sc->lo[a] + sc->hi[a]);
+    sd_field_real(pos(p), 0)[first + i] += (i ? 1 : -1) * (r + 0.5 * gap);
+    sd_field_real(sd_particles_field(p, "radius"), 0)[first + i] = r;
+  }
+}
+
+/* Grains at constant speed, each step moving them skin/4: checked before
+ * every step (as the clock does), the list must hold every pair that will
+ * overlap after the step. skin/2 alone would let a pair close from just
+ * outside the cutoff unlisted: two steps of skin/4 pass the check, the third
+ * closes a head-on gap of skin by 3/2 skin. */
+static void test_rebuild_one_step_early(void) {
+  const double skin = 0.002, r = 0.005, s = 0.25 * skin;
+  /* head-on: two grains from just outside the cutoff r_i + r_j + skin */
+  {
+    slsdem_scene sc =
+        box(1.0, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL, SLSDEM_BOUNDARY_WALL);
+    sd_particles p;
+    sd_particles_init(&p);
+    place_head_on(&p, &sc, r, skin * (1.0 + 1e-3));
+    const double *x = pos(&p)->data[0];
+    double vx[2] = {s, -s}, vy[2] = {0, 0}, vz[2] = {0, 0};
+    sd_neighbour nb;
+    sd_neighbour_init(&nb, skin);
+    sd_pairs pr;
+    memset(&pr, 0, sizeof pr);
+    int listed_before_contact = 0, missed = 0;
+    for (int step = 0; step < 8; step++) {
+      if (sd_neighbour_needs_rebuild(&nb, &p))
+        CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+      double gap = x[1] - x[0] - 2 * r, gap_next = gap - 2 * s;
+      if (gap >= 0.0 && gap_next < 0.0) /* the check before the gap closes */
+        listed_before_contact = pr.set.n == 1;
+      if (gap_next < 0.0 && pr.set.n != 1)
+        missed++;
+      drift(&p, vx, vy, vz, 1.0);
+    }
+    CHECK(listed_before_contact);
+    CHECK(missed == 0);
+    sd_pairs_free(&pr);
+    sd_neighbour_free(&nb);
+    sd_particles_free(&p);
+  }
+  /* a swarm at skin/4 per step; at 0.15 skin per step the list lasts
+   * floor(skin / (2 x 0.15 skin)) = 3 steps: rebuilt early, not at every step */
+  CHECK(swarm_missed(skin, 0.25 * skin, 40, NULL) == 0);
+  int64_t builds;
+  CHECK(swarm_missed(skin, 0.15 * skin, 40, &builds) == 0);
+  CHECK(builds <= 1 + (40 + 2) / 3);
+}
+
+/* At steps much smaller than the skin the rebuild point is skin/2, as it
+ * was: the early margin is one step's growth. */
+static void test_rebuild_tiny_steps(void) {
+  slsdem_scene sc = box(1.0, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL, SLSDEM_BOUNDARY_WALL);
+  sd_particles p;
+  sd_particles_init(&p);
+  fill_random(&p, 50, &sc, 0.004, 0.0, 23);
+  const double skin = 0.002, ds = skin / 1000.0;
+  double *x = pos(&p)->data[0];
+  sd_neighbour nb;
+  sd_neighbour_init(&nb, skin);
+  sd_pairs pr;
+  memset(&pr, 0, sizeof pr);
+  CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+  double x_build = x[5];
+  int rebuilds = 0;
+  for (int step = 0; step < 2600 && rebuilds < 4; step++) {
+    x[5] += ds;
+    if (sd_neighbour_needs_rebuild(&nb, &p)) {
+      double d = x[5] - x_build;
+      if (fabs(d - 0.5 * skin) > ds * (1.0 + 1e-6))
+        fprintf(stderr, "rebuilt after %.6g skin (step %.3g skin)\n", d / skin, ds / skin);
+      CHECK(fabs(d - 0.5 * skin) <= ds * (1.0 + 1e-6));
+      CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+      x_build = x[5];
+      rebuilds++;
+    }
+  }
+  CHECK(rebuilds == 4);
+  sd_pairs_free(&pr);
+  sd_neighbour_free(&nb);
+  sd_particles_free(&p);
+}
+
 int main(void) {
   test_random_sets();
   test_boundary_rows();
   test_too_small_box();
   test_carry_over();
   test_rebuild_criterion();
+  test_rebuild_one_step_early();
+  test_rebuild_tiny_steps();
   return sd_test_finish("unit_neighbour");
 }
