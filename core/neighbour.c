@@ -224,7 +224,8 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
    * radius growths, so both count against skin/2; the growth expected before
    * the next check is taken off, so that no pair can close its gap between
    * two checks */
-  double limit = 0.5 * nb->skin - nb->disp_growth;
+  /* the next step may move a quarter more than the last (a step that grows) */
+  double limit = 0.5 * nb->skin - 1.25 * nb->disp_growth;
   double limit2 = limit > 0.0 ? limit * limit : -1.0;
   double dmax2 = 0.0, dmax = 0.0;
   for (size_t i = 0; i < v.n; i++) {

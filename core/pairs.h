@@ -29,7 +29,8 @@ typedef struct sd_neighbour {
   int64_t builds;
   /* largest displacement (+ radius growth) seen at the last check, and how
    * much it grew over the check before: the next check is assumed to grow as
-   * much, so the list is rebuilt one step early rather than one step late
+   * much (and a quarter more: a step that grows), so the list is rebuilt one
+   * step early rather than one step late
    * (large steps of grains in free flight) */
   double disp_last, disp_growth;
   /* box of the last build, for minimum-image displacements */

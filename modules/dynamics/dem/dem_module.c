@@ -80,7 +80,7 @@ static const slsdem_param_spec dem_params[] = {
      "speed any contact or closing pair carries (sqrt(vn^2 + 2 E_elastic / m*)), at most "
      "displacement x the smallest radius of travel per step: the step grows while grains fly "
      "free or rest and shrinks as they land; fixed: the collision time at impact_speed (or twice "
-     "the fastest particle), capped by rayleigh_fraction, once per macro step"},
+     "the fastest particle), capped by rayleigh_fraction, blind to the contacts"},
     {"displacement", SLSDEM_PARAM_REAL, "0.02", 0, 1,
      SLSDEM_PARAM_RANGED | SLSDEM_PARAM_MIN_EXCLUSIVE, NULL, "1",
      "adaptive: largest travel of a particle per step as a fraction of the smallest radius "
@@ -344,9 +344,10 @@ static double adaptive_dt(const dem_module *m) {
     dt = fmin(dt, sqrt(2.0 * reach / g));
   if (md->blade && md->blade_v > 0.0)
     dt = fmin(dt, reach / md->blade_v);
-  /* no more than doubling per step: one quiet step does not license a jump */
+  /* growth of at most 20 % per step: one quiet step does not license a
+   * jump, and the neighbour list's early rebuild allows for 25 % */
   if (m->last_dt > 0.0)
-    dt = fmin(dt, 2.0 * m->last_dt);
+    dt = fmin(dt, 1.2 * m->last_dt);
   return dt;
 }
 
