@@ -561,6 +561,7 @@ static int dem_finish(void *self, const slsdem_host *host) {
   slsdem_host_ctx *ctx = host->ctx;
   host->metric_set(ctx, "steps", (double)m->steps, "1");
   host->metric_set(ctx, "particle_steps", m->particle_steps, "1");
+  host->metric_set(ctx, "particles", (double)host->particle_count(ctx), "1");
   host->metric_set(ctx, "removed", (double)m->removed, "1");
   host->metric_set(ctx, "kinetic_energy_per_particle", m->last_ke, "J");
   host->metric_set(ctx, "max_speed", m->max_speed_seen, "m/s");
