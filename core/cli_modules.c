@@ -108,9 +108,10 @@ int sd_cli_modules(sd_loader *l, const char *name) {
   printf("file: %s\n", sd_loader_path(l, name));
   if (shadowed[0])
     printf("shadows: %s\n", shadowed);
-  printf("abi: %u.%u   rate: %s   flags:%s%s\n", d->header.abi_major, d->header.abi_minor,
+  printf("abi: %u.%u   rate: %s   flags:%s%s%s\n", d->header.abi_major, d->header.abi_minor,
          rate_name(d->rate), (d->flags & SLSDEM_MODULE_MAY_RETRY) ? " may-retry" : "",
-         (d->flags & SLSDEM_MODULE_START_DORMANT) ? " starts-dormant" : "");
+         (d->flags & SLSDEM_MODULE_START_DORMANT) ? " starts-dormant" : "",
+         (d->flags & SLSDEM_MODULE_ADAPTIVE_SUBSTEPS) ? " adaptive-substeps" : "");
   printf("phases:");
   static const char *const phases[] = {"motion",      "heat_sources", "heat_fluxes",
                                        "temperature", "sintering",    "diagnostics"};

@@ -914,6 +914,40 @@ static int any_retry_module(const sd_sim *s) {
   return 0;
 }
 
+/* Rows in the cell order of the last neighbour build, at the start of a macro
+ * step while some active module moves particles: pairs of neighbours then
+ * sit close in memory (a poured bed starts in random order and its pair loop
+ * would miss the cache on every partner). Rows may change at neighbour
+ * rebuilds (host.h), and between macro steps no module holds a row; the
+ * permutation depends only on the rows and positions, so a restarted run
+ * sorts as the continuous one did. Pair fields follow their pairs by global
+ * id through the rebuild that follows. */
+static int sort_rows(sd_sim *s) {
+  size_t n = s->particles.set.n;
+  int moving = 0;
+  for (size_t k = 0; k < s->n_inst; k++)
+    moving |= s->inst[k].active && s->inst[k].writes_position;
+  if (!moving || n < 2 || s->nb.builds == 0 || s->nb.n0 != n)
+    return 0;
+  int identity = 1;
+  for (size_t k = 0; k < n && identity; k++)
+    identity = s->nb.srow[k] == (int64_t)k;
+  if (identity)
+    return 0;
+  size_t *perm = malloc(n * sizeof *perm);
+  if (!perm)
+    return SLSDEM_ERR_NOMEM;
+  for (size_t k = 0; k < n; k++)
+    perm[k] = (size_t)s->nb.srow[k];
+  double w0 = now_seconds();
+  int rc = sd_field_set_permute(&s->particles.set, perm, n);
+  s->wall_neighbour += now_seconds() - w0;
+  free(perm);
+  if (rc)
+    return rc;
+  return neighbour_update(s, 1);
+}
+
 int sd_sim_step(sd_sim *s) {
   const sd_run_cfg *run = &s->pipe->run;
   int rc = deliver_due(s);
@@ -923,7 +957,7 @@ int sd_sim_step(sd_sim *s) {
     s->finished = 1;
     return 0;
   }
-  if ((rc = neighbour_update(s, 0)) != 0)
+  if ((rc = neighbour_update(s, 0)) != 0 || (rc = sort_rows(s)) != 0)
     return rc;
 
   /* Step selection. */

@@ -106,8 +106,9 @@ static void throughput(long steps, int only_one) {
                 (field_bytes(&w.pairs.set) + sizeof(slsdem_pair) + 2 * sizeof(int64_t) +
                  (threads > 1 ? 9 * sizeof(double) : 0)) *
                     w.pairs.set.n / n +
-                w.scratch.cap_particles * 24 * sizeof(double) / n +
-                w.scratch.cap_fk * 8 * sizeof(double) / n + 5 * sizeof(double) + sizeof(int64_t);
+                w.scratch.cap_particles * SD_DEM_ROW_DOUBLES * sizeof(double) / n +
+                w.scratch.cap_fk * SD_DEM_FORCE_DOUBLES * sizeof(double) / n + 5 * sizeof(double) +
+                sizeof(int64_t);
         pairs_per = (double)w.pairs.set.n / (double)n;
         builds = (long long)w.nb.builds;
         world_free(&w);

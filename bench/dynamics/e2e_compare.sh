@@ -9,6 +9,7 @@
 # usage: e2e_compare.sh SLSDEM [DT_FRACTION [LMP]]   (needs /usr/bin/python3 with h5py)
 set -e
 slsdem=${1:?usage: e2e_compare.sh path/to/slsdem [dt_fraction [lmp]]}
+slsdem=$(cd "$(dirname "$slsdem")" && pwd)/$(basename "$slsdem") # the jobs run in their own dirs
 frac=${2:-0.05}
 lmp=${3:-lmp}
 here=$(cd "$(dirname "$0")" && pwd)

@@ -227,10 +227,10 @@ static inline void rolling_torque(double mu_r, double r_star, double fn, const d
  * arrays. The half-step velocities, which only contacts with history read,
  * stay in the fields. */
 enum {
-  PK = 16,
-  PK_X = 0,  /* x, y, z, r, mass, material, frozen */
-  PK_VP = 8, /* predicted full-step velocity (3) and spin (3) */
-  FK = 8     /* per-particle force (3) and torque (3) accumulators */
+  PK = SD_DEM_ROW_DOUBLES,
+  PK_X = 0,                 /* x, y, z, r, mass, material, frozen */
+  PK_VP = 8,                /* predicted full-step velocity (3) and spin (3) */
+  FK = SD_DEM_FORCE_DOUBLES /* per-particle force (3) and torque (3) accumulators */
 };
 
 /* Half-step velocity (3) and spin (3) of row i: the last drift (history slip). */

@@ -74,6 +74,10 @@ typedef struct sd_dem_arrays {
   int no_balance;
 } sd_dem_arrays;
 
+/* Doubles per particle of the kernel's scratch rows (packed row, force accumulators). */
+#define SD_DEM_ROW_DOUBLES 16
+#define SD_DEM_FORCE_DOUBLES 8
+
 /* Scratch owned by the caller (grows as needed), and the integrator state. */
 typedef struct sd_dem_scratch {
   double *pf; /* per pair, threaded runs: force on i (3), torque on i (3), torque on j (3) */
