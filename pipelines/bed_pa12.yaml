@@ -3,9 +3,10 @@
 # a new 300 um layer rained from an insertion volume above the bed.
 # E = 800 MPa, nu = 0.38, rho = 1030 kg/m^3 (materials/pa12.yaml); the
 # thesis's restitution and friction are not stated: 0.5 and 0.5 here.
-# Cost: the Hertz step of 50 um PA12 is ~5 ns (0.01 t_c at 1 m/s), so each
-# millisecond of simulated time is ~2e5 steps of 16000-26000 grains
-# (docs/performance-dynamics.md gives the throughput). For a quick look:
+# Cost: the contact step follows the collisions (step: adaptive); the pour
+# (0-20 ms) takes ~3.7e5 sub-steps and ~1000 CPU-s here at dt_fraction 0.05,
+# several times more at the default 0.01 (docs/performance-dynamics.md, "End to
+# end"). For a quick look:
 #   slsdem run pipelines/bed_pa12.yaml --set run.end_time=1.0e-3
 slsdem: 1
 scene:
