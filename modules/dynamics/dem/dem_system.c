@@ -255,6 +255,32 @@ static inline void memo_init(pair_memo *memo) {
   memo->ri = memo->rj = -1.0; /* matches no radius */
 }
 
+/* Minimum-image vector from packed row pi to pj; returns its squared length. */
+static inline double row_separation(const sd_dem_model *m, const double *pi, const double *pj,
+                                    double d[3]) {
+  for (int c = 0; c < 3; c++)
+    d[c] = slsdem_min_image(pj[c] - pi[c], m->length[c], m->periodic[c]);
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
+/* The constants of the pair of packed rows pi, pj, recomputed only when its
+ * radii or materials differ from the last pair's. */
+static inline const contact_consts *memo_consts(const sd_dem_model *m, pair_memo *memo,
+                                                const double *pi, const double *pj) {
+  double ri = pi[3], rj = pj[3];
+  int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
+  if (!(ri == memo->ri && rj == memo->rj && mi == memo->mi && mj == memo->mj)) {
+    double mass_i = pi[4], mass_j = pj[4];
+    contact_consts_set(m, &m->coef[mi * m->n_materials + mj], ri * rj / (ri + rj),
+                       mass_i * mass_j / (mass_i + mass_j), &memo->k);
+    memo->ri = ri;
+    memo->rj = rj;
+    memo->mi = mi;
+    memo->mj = mj;
+  }
+  return &memo->k;
+}
+
 typedef struct step_stats {
   double max_ov;     /* overlap / smaller radius */
   double v_eq2;      /* max over contacts of vn^2 + 2 E_normal / m* */
@@ -308,11 +334,9 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
                               double dt_hist, int rot, int approach, pair_memo *memo,
                               step_stats *st, double out[9], double *e) {
   const double *pi = P + PK * i, *pj = P + PK * j;
-  double dx = slsdem_min_image(pj[0] - pi[0], m->length[0], m->periodic[0]);
-  double dy = slsdem_min_image(pj[1] - pi[1], m->length[1], m->periodic[1]);
-  double dz = slsdem_min_image(pj[2] - pi[2], m->length[2], m->periodic[2]);
-  double ri = pi[3], rj = pj[3];
-  double d2 = dx * dx + dy * dy + dz * dz, rs = ri + rj;
+  double sep[3], d2 = row_separation(m, pi, pj, sep);
+  double dx = sep[0], dy = sep[1], dz = sep[2];
+  double ri = pi[3], rj = pj[3], rs = ri + rj;
   if (pi[6] != 0.0 && pj[6] != 0.0)
     return 0; /* both frozen */
   if (d2 >= rs * rs || d2 == 0.0) {
@@ -323,16 +347,7 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
     return 0;
   }
   int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
-  if (!(ri == memo->ri && rj == memo->rj && mi == memo->mi && mj == memo->mj)) {
-    double mass_i = pi[4], mass_j = pj[4];
-    contact_consts_set(m, &m->coef[mi * m->n_materials + mj], ri * rj / rs,
-                       mass_i * mass_j / (mass_i + mass_j), &memo->k);
-    memo->ri = ri;
-    memo->rj = rj;
-    memo->mi = mi;
-    memo->mj = mj;
-  }
-  const contact_consts *k = &memo->k;
+  const contact_consts *k = memo_consts(m, memo, pi, pj);
   double d = sqrt(d2), inv = 1.0 / d;
   double nv[3] = {dx * inv, dy * inv, dz * inv};
   double delta = rs - d;
@@ -791,11 +806,9 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
   for (size_t q = q0; q < q1; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
     const double *pi = P + PK * i, *pj = P + PK * j;
-    double dx = slsdem_min_image(pj[0] - pi[0], m->length[0], m->periodic[0]);
-    double dy = slsdem_min_image(pj[1] - pi[1], m->length[1], m->periodic[1]);
-    double dz = slsdem_min_image(pj[2] - pi[2], m->length[2], m->periodic[2]);
-    double ri = pi[3], rj = pj[3];
-    double d2 = dx * dx + dy * dy + dz * dz, rs = ri + rj;
+    double sep[3], d2 = row_separation(m, pi, pj, sep);
+    double dx = sep[0], dy = sep[1], dz = sep[2];
+    double ri = pi[3], rj = pj[3], rs = ri + rj;
     int frozen = pi[6] != 0.0 && pj[6] != 0.0;
     if (frozen || d2 >= rs * rs || d2 == 0.0) {
       if (!sink->F) {
@@ -812,16 +825,7 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
         note_approach(st, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
       continue;
     }
-    int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
-    if (!(ri == memo.ri && rj == memo.rj && mi == memo.mi && mj == memo.mj)) {
-      double mass_i = pi[4], mass_j = pj[4];
-      contact_consts_set(m, &m->coef[mi * m->n_materials + mj], ri * rj / rs,
-                         mass_i * mass_j / (mass_i + mass_j), &memo.k);
-      memo.ri = ri;
-      memo.rj = rj;
-      memo.mi = mi;
-      memo.mj = mj;
-    }
+    (void)memo_consts(m, &memo, pi, pj);
     int k = b->n++;
     b->q[k] = q;
     b->i[k] = i;
