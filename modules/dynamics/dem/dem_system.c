@@ -603,6 +603,19 @@ typedef struct contact_block {
   double e[CB], veq2[CB], ov[CB];
 } contact_block;
 
+/* Adds (li w_i + lj w_j) x n, the spins' share of the contact point's
+ * relative velocity, for row k of a block (inlined into the vector loop). */
+static inline __attribute__((always_inline)) void
+add_lever_velocity(double (*restrict wi)[CB], double (*restrict wj)[CB], int k, double li,
+                   double lj, double nx, double ny, double nz, double *vx, double *vy, double *vz) {
+  double wx = li * wi[0][k] + lj * wj[0][k];
+  double wy = li * wi[1][k] + lj * wj[1][k];
+  double wz = li * wi[2][k] + lj * wj[2][k];
+  *vx += wy * nz - wz * ny;
+  *vy += wz * nx - wx * nz;
+  *vz += wx * ny - wy * nx;
+}
+
 static inline __attribute__((always_inline)) void
 contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, double dt_hist) {
   const int n = b->n;
@@ -614,14 +627,8 @@ contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, d
     double delta = ri + rj - d;
     double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
     double vrx = b->v[0][k], vry = b->v[1][k], vrz = b->v[2][k];
-    if (rot) {
-      double wx = li * b->wi[0][k] + lj * b->wj[0][k];
-      double wy = li * b->wi[1][k] + lj * b->wj[1][k];
-      double wz = li * b->wi[2][k] + lj * b->wj[2][k];
-      vrx += wy * nz - wz * ny;
-      vry += wz * nx - wx * nz;
-      vrz += wx * ny - wy * nx;
-    }
+    if (rot)
+      add_lever_velocity(b->wi, b->wj, k, li, lj, nx, ny, nz, &vrx, &vry, &vrz);
     double vn = vrx * nx + vry * ny + vrz * nz;
     double sd = sqrt(delta), qd = sqrt(sd);
     double fn = b->kn[k] * delta * sd + b->cn[k] * qd * vn;
@@ -647,14 +654,8 @@ contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, d
       hy *= s;
       hz *= s;
       double ux = b->u[0][k], uy = b->u[1][k], uz = b->u[2][k];
-      if (rot) {
-        double wx = li * b->ui[0][k] + lj * b->uj[0][k];
-        double wy = li * b->ui[1][k] + lj * b->uj[1][k];
-        double wz = li * b->ui[2][k] + lj * b->uj[2][k];
-        ux += wy * nz - wz * ny;
-        uy += wz * nx - wx * nz;
-        uz += wx * ny - wy * nx;
-      }
+      if (rot)
+        add_lever_velocity(b->ui, b->uj, k, li, lj, nx, ny, nz, &ux, &uy, &uz);
       double slx = ux * dt_hist, sly = uy * dt_hist, slz = uz * dt_hist;
       double sn = slx * nx + sly * ny + slz * nz;
       hx += slx - sn * nx;
