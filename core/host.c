@@ -318,6 +318,12 @@ static int h_thread_count(slsdem_host_ctx *ctx) {
   return n > 0 ? n : 1;
 }
 
+static int64_t h_neighbour_builds(slsdem_host_ctx *ctx, double *skin) {
+  if (skin)
+    *skin = ctx->sim->nb.skin;
+  return (int64_t)ctx->sim->neighbour_builds;
+}
+
 void sd_host_fill(slsdem_host *h, slsdem_host_ctx *ctx) {
   memset(h, 0, sizeof *h);
   h->size = sizeof *h;
@@ -357,4 +363,5 @@ void sd_host_fill(slsdem_host *h, slsdem_host_ctx *ctx) {
   h->state_write = h_state_write;
   h->state_read = h_state_read;
   h->thread_count = h_thread_count;
+  h->neighbour_builds = h_neighbour_builds;
 }

@@ -48,6 +48,14 @@ typedef struct dem_module {
   double particle_steps; /* sum over steps of the particles integrated (not frozen) */
   int64_t *rows;         /* scratch for removals */
   size_t rows_cap;
+  /* free flight (coast): marks of the current neighbour list */
+  int coast;
+  uint8_t *coast_rows;
+  size_t coast_cap;
+  int64_t coast_builds;  /* the build the marks belong to (-1: none) */
+  double coast_time;     /* s: when they were made (a retried step goes back) */
+  double coasting_steps; /* sum over steps of the rows moved in free flight */
+  double coast_breaks;
 } dem_module;
 
 static const slsdem_param_spec dem_params[] = {
@@ -108,6 +116,11 @@ static const slsdem_param_spec dem_params[] = {
      "z of the blade's lower edge (the gap above the floor sets the layer)"},
     {"blade_start", SLSDEM_PARAM_REAL, "0.0", -1e3, 1e3, SLSDEM_PARAM_RANGED, NULL, "m",
      "x of the blade at the wake"},
+    {"coast", SLSDEM_PARAM_BOOL, "true", 0, 0, 0, NULL, NULL,
+     "free flight: after each neighbour rebuild, grains that cannot touch anything before the "
+     "next one (no listed pair in contact or closing, none within the skin of a wall, and the "
+     "same for their listed partners) move ballistically in a lean pass and skip the contact "
+     "loop; the results are bit for bit those without it"},
     {"freeze_interval", SLSDEM_PARAM_INT, "1000", 1, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
      "steps between re-evaluations of the frozen set"},
 };
@@ -158,6 +171,7 @@ static void dem_destroy(void *self) {
   free(m->mat);
   free(m->rmin);
   free(m->rows);
+  free(m->coast_rows);
   free(m);
 }
 
@@ -188,6 +202,8 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->freeze_depth = host->param_real(ctx, "freeze_depth");
   m->freeze_speed = host->param_real(ctx, "freeze_speed");
   m->freeze_interval = host->param_int(ctx, "freeze_interval");
+  m->coast = host->param_bool(ctx, "coast") && SLSDEM_HOST_HAS(host, neighbour_builds);
+  m->coast_builds = -1;
   md->blade = host->param_bool(ctx, "blade");
   md->blade_v = host->param_real(ctx, "blade_speed");
   md->blade_z = host->param_real(ctx, "blade_height");
@@ -415,6 +431,26 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   a.continues = step->substep > 0 && !m->rows_changed && !m->model.blade;
   m->rows_changed = 0;
   a.no_balance = step->substep != step->nsub - 1; /* the settle test reads it on the last */
+  if (m->coast) {
+    double skin = 0.0;
+    int64_t builds = host->neighbour_builds(ctx, &skin);
+    if (m->coast_cap < a.n) {
+      uint8_t *c = realloc(m->coast_rows, a.n);
+      if (!c) {
+        host->report(ctx, SLSDEM_ERR_NOMEM, "out of memory", NULL, NULL);
+        return SLSDEM_ERR_NOMEM;
+      }
+      m->coast_rows = c;
+      m->coast_cap = a.n;
+    }
+    if (builds != m->coast_builds || step->t < m->coast_time) {
+      (void)sd_dem_mark_coasting(&m->model, &a, skin, m->coast_rows);
+      m->coast_builds = builds;
+      m->coast_time = step->t;
+      a.continues = 0; /* rows that coasted have no packed row */
+    }
+    a.coast = m->coast_rows;
+  }
   sd_dem_report rep;
   int rc = sd_dem_step(&m->model, &a, &m->scratch, step->dt, 0, &rep);
   if (rc) {
@@ -423,6 +459,11 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   }
   m->steps++;
   m->particle_steps += (double)rep.n_moving;
+  m->coasting_steps += (double)rep.n_coasting;
+  if (rep.coast_breaks) { /* the premise failed (never expected): classify anew */
+    m->coast_breaks += (double)rep.coast_breaks;
+    m->coast_builds = -1;
+  }
   if (rep.nonfinite) {
     host->report(ctx, SLSDEM_ERR_NUMERIC, "non-finite force or velocity",
                  "a contact produced an infinite or NaN force",
@@ -506,6 +547,7 @@ typedef struct dem_saved {
   double particle_steps;
   sd_dem_report last; /* the adaptive proposal's input */
   double last_dt;
+  double coasting_steps;
 } dem_saved;
 
 static int dem_save(void *self, const slsdem_host *host) {
@@ -528,6 +570,7 @@ static int dem_save(void *self, const slsdem_host *host) {
   s.particle_steps = m->particle_steps;
   s.last = m->last;
   s.last_dt = m->last_dt;
+  s.coasting_steps = m->coasting_steps;
   return host->state_write(host->ctx, "state", &s, sizeof s);
 }
 
@@ -553,6 +596,7 @@ static int dem_load(void *self, const slsdem_host *host) {
   m->particle_steps = s.particle_steps;
   m->last = s.last;
   m->last_dt = s.last_dt;
+  m->coasting_steps = s.coasting_steps;
   return 0;
 }
 
@@ -561,6 +605,9 @@ static int dem_finish(void *self, const slsdem_host *host) {
   slsdem_host_ctx *ctx = host->ctx;
   host->metric_set(ctx, "steps", (double)m->steps, "1");
   host->metric_set(ctx, "particle_steps", m->particle_steps, "1");
+  host->metric_set(ctx, "coasting_steps", m->coasting_steps, "1");
+  if (m->coast_breaks > 0.0)
+    host->metric_set(ctx, "coast_breaks", m->coast_breaks, "1");
   host->metric_set(ctx, "particles", (double)host->particle_count(ctx), "1");
   host->metric_set(ctx, "removed", (double)m->removed, "1");
   host->metric_set(ctx, "kinetic_energy_per_particle", m->last_ke, "J");

@@ -424,6 +424,44 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
   return 1;
 }
 
+/* A wall not touched (overlap delta <= 0) that the grain closes on at speed
+ * towards: for the step proposal. */
+static inline void note_wall_approach(step_stats *st, double delta, double towards) {
+  if (towards > 0.0) {
+    if (towards > st->approach_v)
+      st->approach_v = towards;
+    double tgap = -delta / towards;
+    if (tgap < st->approach_t)
+      st->approach_t = tgap;
+  }
+}
+
+/* What particle_prepare notes of a coasting row (its walls' approach, from
+ * the same predicted velocity), without the packed row it does not need.
+ * Returns 1 if the row touches a wall: the classification's premise failed. */
+static inline int coast_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
+                                double half_prev, step_stats *st) {
+  double ri = a->r[i];
+  double mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
+  double pos[3] = {a->x[i], a->y[i], a->z[i]};
+  double v[3] = {a->vx[i] + half_prev * a->fx[i] * im, a->vy[i] + half_prev * a->fy[i] * im,
+                 a->vz[i] + half_prev * a->fz[i] * im};
+  int touch = 0;
+  for (int ax = 0; ax < 3; ax++) {
+    if (!m->wall[ax])
+      continue;
+    for (int side = 0; side < 2; side++) {
+      double gap = side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
+      double delta = ri - gap;
+      if (delta > 0.0)
+        touch = 1;
+      else
+        note_wall_approach(st, delta, side == 0 ? -v[ax] : v[ax]);
+    }
+  }
+  return touch;
+}
+
 /* Gravity, walls and blade of particle i into F (force, torque); fills its
  * packed row. Returns the elastic energy stored in its wall contacts. */
 static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
@@ -462,13 +500,7 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
       double delta = ri - gap;
       double towards = side == 0 ? -v[ax] : v[ax]; /* closing speed on the wall */
       if (!(delta > 0.0)) {
-        if (towards > 0.0) {
-          if (towards > st->approach_v)
-            st->approach_v = towards;
-          double tgap = -delta / towards;
-          if (tgap < st->approach_t)
-            st->approach_t = tgap;
-        }
+        note_wall_approach(st, delta, towards);
         continue;
       }
       if (delta > st->max_ov * ri)
@@ -801,11 +833,21 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
                         size_t q1, double dt_hist, int rot, contact_block_fn fn, contact_block *b,
                         pair_sink *sink, step_stats *st) {
   const int hist_on = a->hx != NULL;
+  const uint8_t *coast = a->coast;
   pair_memo memo;
   memo_init(&memo);
   b->n = 0;
   for (size_t q = q0; q < q1; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    if (coast && (coast[i] | coast[j])) { /* apart and not closing: nothing to add */
+      if (!sink->F) {
+        for (int c = 0; c < 9; c++)
+          sink->pf[9 * q + c] = 0.0;
+        if (sink->pe)
+          sink->pe[q] = 0.0;
+      }
+      continue;
+    }
     const double *pi = P + PK * i, *pj = P + PK * j;
     double sep[3], d2 = row_separation(m, pi, pj, sep);
     double dx = sep[0], dy = sep[1], dz = sep[2];
@@ -859,6 +901,92 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
   block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
 }
 
+/* What one moving row adds to the report's sums (returned by value, so that
+ * the sums stay in registers: no store through the field pointers can alias
+ * them). */
+typedef struct row_sums {
+  double ke, ke_spin, v2, gpe, fratio; /* the two energies summed in this order */
+  int bad;
+} row_sums;
+
+/* Completes v_n of moving row i from its new force and torque fk[6], takes
+ * its energies, then kicks and drifts it. pk: position (3), radius, mass. One
+ * body for the full and the coasting pass, so both give the same bits. */
+/* The report's sums over the moving rows, in row order. */
+typedef struct pass_sums {
+  double ke, vmax2, gpe, fratio;
+  int bad;
+} pass_sums;
+
+static inline void sums_add(pass_sums *s, row_sums r) {
+  s->ke += r.ke;
+  s->ke += r.ke_spin;
+  s->vmax2 = r.v2 > s->vmax2 ? r.v2 : s->vmax2;
+  s->gpe += r.gpe;
+  s->fratio += r.fratio;
+  s->bad |= r.bad;
+}
+
+/* The new force and torque of row i into its fields. */
+static inline void store_force(sd_dem_arrays *a, size_t i, const double *fk, int rot) {
+  a->fx[i] = fk[0];
+  a->fy[i] = fk[1];
+  a->fz[i] = fk[2];
+  if (rot) {
+    a->tx[i] = fk[3];
+    a->ty[i] = fk[4];
+    a->tz[i] = fk[5];
+  }
+}
+
+static inline __attribute__((always_inline)) row_sums
+kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, const double *fk,
+           double half_prev, double h, double dt, int rot, int energies, double g_norm) {
+  row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0};
+  double mi = pk[4], im = 1.0 / mi;
+  store_force(a, i, fk, rot);
+  if (g_norm > 0.0 && !a->no_balance) /* each grain counts at most 1: a few ringing rattlers
+                                         do not outweigh a static bed */
+    acc.fratio = fmin(1.0, sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm);
+  double vx = a->vx[i] + half_prev * fk[0] * im;
+  double vy = a->vy[i] + half_prev * fk[1] * im;
+  double vz = a->vz[i] + half_prev * fk[2] * im;
+  double v2 = vx * vx + vy * vy + vz * vz;
+  acc.ke = 0.5 * mi * v2;
+  acc.v2 = v2;
+  if (energies)
+    acc.gpe = -mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
+  vx += h * fk[0] * im;
+  vy += h * fk[1] * im;
+  vz += h * fk[2] * im;
+  a->vx[i] = vx;
+  a->vy[i] = vy;
+  a->vz[i] = vz;
+  double p[3] = {pk[0] + dt * vx, pk[1] + dt * vy, pk[2] + dt * vz};
+  for (int ax = 0; ax < 3; ax++)
+    if (m->periodic[ax] && (p[ax] < m->lo[ax] || p[ax] >= m->hi[ax])) {
+      p[ax] -= m->length[ax] * floor((p[ax] - m->lo[ax]) / m->length[ax]);
+      if (p[ax] >= m->hi[ax]) /* rounding of a value just below lo */
+        p[ax] = m->lo[ax];
+    }
+  a->x[i] = p[0];
+  a->y[i] = p[1];
+  a->z[i] = p[2];
+  if (!isfinite(v2) || !isfinite(fk[0] + fk[1] + fk[2]))
+    acc.bad = 1;
+  if (rot) {
+    double ri = pk[3], ii = im / (0.4 * ri * ri);
+    double wx = a->wx[i] + half_prev * fk[3] * ii;
+    double wy = a->wy[i] + half_prev * fk[4] * ii;
+    double wz = a->wz[i] + half_prev * fk[5] * ii;
+    acc.ke_spin = 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
+    a->wx[i] = wx + h * fk[3] * ii;
+    a->wy[i] = wy + h * fk[4] * ii;
+    a->wz[i] = wz + h * fk[5] * ii;
+  }
+  return acc;
+}
+
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
                 sd_dem_report *rep) {
   size_t n = a->n, np = a->n_pairs;
@@ -879,6 +1007,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   const double half_prev = s->primed ? 0.5 * s->dt_prev : 0.0;
   const double dt_hist = s->primed ? s->dt_prev : 0.0;
   double *P = s->vp, *F = s->fk;
+  uint8_t *coast = a->coast;
+  size_t breaks = 0; /* coasting rows found on a wall */
   step_stats st;
   stats_init(&st);
 
@@ -893,20 +1023,35 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     st.approach_t = s->pre_approach_t;
     st.contacts = s->pre_contacts;
     wall_e = s->pre_wall_e;
+    breaks = s->pre_breaks;
   } else if (par_particles) {
 #pragma omp parallel num_threads(nthreads)
     {
       step_stats local;
       stats_init(&local);
-#pragma omp for schedule(static)
-      for (size_t i = 0; i < n; i++)
+#pragma omp for schedule(static) reduction(+ : breaks)
+      for (size_t i = 0; i < n; i++) {
+        if (coast && coast[i] && !coast_prepare(m, a, i, half_prev, &local))
+          continue;
+        if (coast && coast[i]) { /* on a wall after all: the full pass */
+          coast[i] = 0;
+          breaks++;
+        }
         (void)particle_prepare(m, a, i, half_prev, rot, P, F, &local);
+      }
 #pragma omp critical
       stats_merge(&st, &local);
     }
   } else {
-    for (size_t i = 0; i < n; i++)
+    for (size_t i = 0; i < n; i++) {
+      if (coast && coast[i] && !coast_prepare(m, a, i, half_prev, &st))
+        continue;
+      if (coast && coast[i]) { /* on a wall after all: the full pass */
+        coast[i] = 0;
+        breaks++;
+      }
       wall_e += particle_prepare(m, a, i, half_prev, rot, P, F, &st);
+    }
   }
   s->prepared = 0;
 
@@ -940,7 +1085,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
           double e = 0.0;
           size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
           double *out = pf + 9 * q;
-          if (!pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo,
+          if ((a->coast && (a->coast[i] | a->coast[j])) ||
+              !pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo,
                            &local, out, &e))
             for (int c = 0; c < 9; c++)
               out[c] = 0.0;
@@ -968,6 +1114,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     for (size_t q = 0; q < np; q++) {
       double e = 0.0;
       size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      if (a->coast && (a->coast[i] | a->coast[j]))
+        continue;
       if (pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, dt_hist, rot, approach, &memo, &st,
                       out, &e)) {
         add_pair(F, i, j, out, rot);
@@ -978,11 +1126,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
 
   /* 3. finish v_n, take energies, then kick and drift (serial: the sums of the
    * report do not depend on the thread count) */
-  double ke = 0.0, vmax2 = 0.0, gpe = 0.0, fratio = 0.0;
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
   size_t moving = 0;
-  int bad = 0;
   const double h = 0.5 * dt;
   /* one thread: prepare the next step's rows in this pass (threads: pass 1
    * runs in parallel instead) */
@@ -990,67 +1136,41 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   step_stats pre;
   stats_init(&pre);
   double pre_wall_e = 0.0;
+  size_t pre_breaks = 0;
+  size_t coasting = 0;
+  pass_sums sum = {0.0, 0.0, 0.0, 0.0, 0};
   for (size_t i = 0; i < n; i++) {
-    const double *pk = P + PK * i, *fk = F + FK * i;
-    double mi = pk[4], im = 1.0 / mi;
-    a->fx[i] = fk[0];
-    a->fy[i] = fk[1];
-    a->fz[i] = fk[2];
-    if (rot) {
-      a->tx[i] = fk[3];
-      a->ty[i] = fk[4];
-      a->tz[i] = fk[5];
+    if (coast && coast[i]) {
+      /* free flight: the force is m g and nothing else, computed as the full
+       * pass would, so the bits are the same; no packed row, no pairs */
+      double ri = a->r[i], mi = sd_dem_mass(m, ri, a->mat[i]);
+      const double pk[5] = {a->x[i], a->y[i], a->z[i], ri, mi};
+      const double fk[6] = {
+          mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2], 0.0, 0.0, 0.0};
+      sums_add(&sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
+      moving++;
+      coasting++;
+      if (prepare_next && coast_prepare(m, a, i, h, &pre)) {
+        coast[i] = 0; /* on a wall after all: the next step takes it in full */
+        pre_breaks++;
+        pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
+      }
+      continue;
     }
+    const double *pk = P + PK * i, *fk = F + FK * i;
     if (pk[6] != 0.0) {
+      store_force(a, i, fk, rot);
       a->vx[i] = a->vy[i] = a->vz[i] = 0.0;
       if (rot)
         a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
       if (energies)
-        gpe -= mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
+        sum.gpe -= pk[4] * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
       if (prepare_next)
         pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
       continue;
     }
     moving++;
-    if (g_norm > 0.0 && !a->no_balance) /* each grain counts at most 1: a few ringing rattlers
-                                           do not outweigh a static bed */
-      fratio += fmin(1.0, sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm);
-    double vx = a->vx[i] + half_prev * fk[0] * im;
-    double vy = a->vy[i] + half_prev * fk[1] * im;
-    double vz = a->vz[i] + half_prev * fk[2] * im;
-    double v2 = vx * vx + vy * vy + vz * vz;
-    ke += 0.5 * mi * v2;
-    vmax2 = v2 > vmax2 ? v2 : vmax2;
-    if (energies)
-      gpe -= mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
-    vx += h * fk[0] * im;
-    vy += h * fk[1] * im;
-    vz += h * fk[2] * im;
-    a->vx[i] = vx;
-    a->vy[i] = vy;
-    a->vz[i] = vz;
-    double p[3] = {pk[0] + dt * vx, pk[1] + dt * vy, pk[2] + dt * vz};
-    for (int ax = 0; ax < 3; ax++)
-      if (m->periodic[ax] && (p[ax] < m->lo[ax] || p[ax] >= m->hi[ax])) {
-        p[ax] -= m->length[ax] * floor((p[ax] - m->lo[ax]) / m->length[ax]);
-        if (p[ax] >= m->hi[ax]) /* rounding of a value just below lo */
-          p[ax] = m->lo[ax];
-      }
-    a->x[i] = p[0];
-    a->y[i] = p[1];
-    a->z[i] = p[2];
-    if (!isfinite(v2) || !isfinite(fk[0] + fk[1] + fk[2]))
-      bad = 1;
-    if (rot) {
-      double ri = pk[3], ii = im / (0.4 * ri * ri);
-      double wx = a->wx[i] + half_prev * fk[3] * ii;
-      double wy = a->wy[i] + half_prev * fk[4] * ii;
-      double wz = a->wz[i] + half_prev * fk[5] * ii;
-      ke += 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
-      a->wx[i] = wx + h * fk[3] * ii;
-      a->wy[i] = wy + h * fk[4] * ii;
-      a->wz[i] = wz + h * fk[5] * ii;
-    }
+    sums_add(&sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
     /* the next step's rows, while this particle is in cache (its half_prev
      * is this step's dt / 2); overwrites pk and fk, read above */
     if (prepare_next)
@@ -1065,14 +1185,17 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     s->pre_approach_t = pre.approach_t;
     s->pre_contacts = pre.contacts;
     s->pre_wall_e = pre_wall_e;
+    s->pre_breaks = pre_breaks;
   }
-  rep->kinetic = ke;
-  rep->max_speed = sqrt(vmax2);
+  rep->kinetic = sum.ke;
+  rep->max_speed = sqrt(sum.vmax2);
   rep->elastic = pair_e + wall_e;
-  rep->gravity_pe = gpe;
+  rep->gravity_pe = sum.gpe;
   rep->n_moving = moving;
-  rep->force_ratio = moving ? fratio / (double)moving : 0.0;
-  rep->nonfinite = bad || !isfinite(ke);
+  rep->n_coasting = coasting;
+  rep->coast_breaks = breaks;
+  rep->force_ratio = moving ? sum.fratio / (double)moving : 0.0;
+  rep->nonfinite = sum.bad || !isfinite(sum.ke);
   rep->max_overlap_rel = st.max_ov;
   rep->contact_speed = sqrt(st.v_eq2);
   rep->approach_speed = st.approach_v;
@@ -1081,6 +1204,59 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   s->primed = 1;
   s->dt_prev = dt;
   return 0;
+}
+
+size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin, uint8_t *coast) {
+  size_t n = a->n, np = a->n_pairs;
+  if (m->blade || !(skin > 0.0)) {
+    memset(coast, 0, n);
+    return 0;
+  }
+  /* walls: until the rebuild a row moves at most skin / 2 from its place at
+   * the last build, so at most skin from where it is now */
+  for (size_t i = 0; i < n; i++) {
+    int ok = !(a->frozen && a->frozen[i]);
+    double pos[3] = {a->x[i], a->y[i], a->z[i]}, ri = a->r[i];
+    for (int ax = 0; ax < 3 && ok; ax++)
+      if (m->wall[ax])
+        ok = pos[ax] - m->lo[ax] - ri > skin && m->hi[ax] - pos[ax] - ri > skin;
+    coast[i] = (uint8_t)ok;
+  }
+  /* listed pairs: apart (with a margin far above rounding) and not closing */
+  for (size_t q = 0; q < np; q++) {
+    size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    if (!(coast[i] | coast[j]))
+      continue;
+    double d[3] = {a->x[j] - a->x[i], a->y[j] - a->y[i], a->z[j] - a->z[i]};
+    for (int c = 0; c < 3; c++)
+      d[c] = slsdem_min_image(d[c], m->length[c], m->periodic[c]);
+    double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rs = a->r[i] + a->r[j];
+    double closing =
+        d[0] * (a->vx[i] - a->vx[j]) + d[1] * (a->vy[i] - a->vy[j]) + d[2] * (a->vz[i] - a->vz[j]);
+    if (!(d2 > rs * rs * (1.0 + 1e-9)) || !(closing <= 0.0))
+      coast[i] = coast[j] = 0;
+  }
+  /* a partner that does not coast may move anyhow: so does not the row */
+  for (int changed = 1; changed;) {
+    changed = 0;
+    for (size_t q = 0; q < np; q++) {
+      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      if (coast[i] != coast[j]) {
+        coast[i] = coast[j] = 0;
+        changed = 1;
+      }
+    }
+  }
+  size_t count = 0;
+  for (size_t i = 0; i < n; i++)
+    count += coast[i];
+  if (a->hx)
+    for (size_t q = 0; q < np; q++) {
+      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      if (coast[i] | coast[j])
+        a->hx[q] = a->hy[q] = a->hz[q] = 0.0;
+    }
+  return count;
 }
 
 void sd_dem_min_radii(const sd_dem_model *m, const sd_dem_arrays *a, double *rmin) {

@@ -72,6 +72,10 @@ typedef struct sd_dem_arrays {
   int continues;
   /* 1: the caller does not need sd_dem_report.force_ratio from this step */
   int no_balance;
+  /* per row, 1: in free flight until the pair list is rebuilt (see
+   * sd_dem_mark_coasting), NULL: none. Owned by the caller; the step may clear
+   * an entry whose row met a wall after all (sd_dem_report.coast_breaks). */
+  uint8_t *coast;
 } sd_dem_arrays;
 
 /* Doubles per particle of the kernel's scratch rows (packed row, force accumulators). */
@@ -91,6 +95,7 @@ typedef struct sd_dem_scratch {
   size_t prepared_n;
   double pre_max_ov, pre_v_eq2, pre_approach_v, pre_approach_t, pre_wall_e;
   long long pre_contacts;
+  size_t pre_breaks;
   int primed;     /* 0: the velocities are full-step (start or restart) */
   double dt_prev; /* s */
 } sd_dem_scratch;
@@ -111,6 +116,9 @@ typedef struct sd_dem_report {
   double approach_speed; /* m/s: max closing speed of listed pairs (and walls) not in contact */
   double approach_time;  /* s: min gap / closing speed of those (INFINITY: none) */
   long long contacts;    /* pair and wall contacts */
+  size_t n_coasting;     /* rows moved in free flight (the lean pass; counted in n_moving) */
+  size_t coast_breaks;   /* coasting rows found touching a wall: the classification's
+                            premise failed (never expected; the caller classifies anew) */
 } sd_dem_report;
 
 /* Fills the pair and wall coefficient tables (Tsuji alpha from each pair's
@@ -158,6 +166,21 @@ double sd_dem_overlap_speed(const sd_dem_model *m, const sd_dem_arrays *a, doubl
  * forces must be those of the present positions). Returns the frozen count. */
 size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double depth, double column,
                             double speed);
+
+/* Free flight. Marks in coast[] (a->n entries) the rows that cannot touch
+ * anything before the pair list is next rebuilt, given that until then no
+ * row moves more than skin / 2 from where it was at the last build (what the
+ * neighbour check guarantees): not frozen, farther than skin from every wall
+ * (no blade), no listed pair in contact or closing, and every listed partner
+ * coasting too. Two coasting partners feel the same gravity and nothing else,
+ * so their separation changes linearly and never shrinks; pairs not listed
+ * cannot close their gap before the rebuild. sd_dem_step then moves these
+ * rows exactly as the full pass would (force m g, no torque) in a lean pass,
+ * skips their pairs, and gives the same bits as without coasting. Zeroes the
+ * tangential history of the pairs it takes out (the full pass releases the
+ * spring of a pair not in contact). Call it after each rebuild, with the
+ * velocities as the last step left them. Returns the coasting count. */
+size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin, uint8_t *coast);
 
 /* Rows whose centre is farther than their radius outside an open side.
  * Fills rows (capacity a->n) and returns how many. */

@@ -175,6 +175,15 @@ typedef struct slsdem_host {
    * machine's cores when 0). */
   int (*thread_count)(slsdem_host_ctx *ctx);
 
+  /* --- ABI 1.3 --- */
+  /* Builds of the shared neighbour list so far, and its skin (m; skin may be
+   * NULL). The clock rebuilds before any particle can have moved skin / 2
+   * from where it was at the last build (it checks before every sub-step of a
+   * module that moves particles), so a pair not listed cannot touch before
+   * the count changes, and rows keep their order until it does. State derived
+   * from the list may be kept, keyed on this count. */
+  int64_t (*neighbour_builds)(slsdem_host_ctx *ctx, double *skin);
+
   /* Append new members here only, and bump SLSDEM_ABI_MINOR. */
 } slsdem_host;
 

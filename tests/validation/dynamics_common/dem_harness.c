@@ -54,6 +54,7 @@ void world_init(dem_world *w, const double lo[3], const double hi[3], const slsd
   /* PA12 of the thesis (Table III-6.1) */
   w->mat[0] = (sd_dem_material){1030.0, 800e6, 0.38, 0.5, 0.0, 0.0};
   sd_neighbour_init(&w->nb, 0.0);
+  w->coast_builds = -1;
 }
 
 int world_prepare(dem_world *w) {
@@ -77,6 +78,7 @@ size_t world_add(dem_world *w, double x, double y, double z, double r, int32_t m
   if (w->nb.skin == 0.0 || 0.1 * r < w->nb.skin)
     w->nb.skin = 0.1 * r;
   w->nb.builds = 0;
+  w->coast_builds = -1;
   return first;
 }
 
@@ -129,8 +131,24 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   sd_dem_arrays a;
   world_arrays(w, &a);
   a.continues = w->continuous && !w->rows_changed;
+  if (w->coast) {
+    if (w->coast_cap < a.n) {
+      w->coast_rows = realloc(w->coast_rows, a.n + 1);
+      w->coast_cap = a.n;
+    }
+    if (w->coast_builds != w->nb.builds) {
+      sd_dem_mark_coasting(&w->model, &a, w->nb.skin, w->coast_rows);
+      w->coast_builds = w->nb.builds;
+      a.continues = 0; /* rows that coasted have no packed row */
+    }
+    a.coast = w->coast_rows;
+  }
   if ((rc = sd_dem_step(&w->model, &a, &w->scratch, dt, energies, rep)) != 0)
     return rc;
+  w->coasting_steps += (long long)rep->n_coasting;
+  w->coast_breaks += (long long)rep->coast_breaks;
+  if (rep->coast_breaks)
+    w->coast_builds = -1; /* classify anew */
   w->rows_changed = 0;
   w->steps++;
   int64_t *rows = malloc((a.n + 1) * sizeof *rows);
@@ -154,4 +172,5 @@ void world_free(dem_world *w) {
   sd_neighbour_free(&w->nb);
   sd_dem_model_free(&w->model);
   sd_dem_scratch_free(&w->scratch);
+  free(w->coast_rows);
 }

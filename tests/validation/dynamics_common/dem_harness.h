@@ -22,6 +22,12 @@ typedef struct dem_world {
    * kernel may reuse the rows it prepared (sd_dem_arrays.continues) */
   int continuous;
   int rows_changed; /* the last step removed particles */
+  /* 1: free flight (sd_dem_mark_coasting after each neighbour build) */
+  int coast;
+  uint8_t *coast_rows;
+  int64_t coast_builds; /* the build the marks belong to */
+  size_t coast_cap;
+  long long coasting_steps, coast_breaks; /* row-steps in free flight; premise failures */
 } dem_world;
 
 /* Scene: box lo..hi with the given boundaries, gravity gz along z. */
