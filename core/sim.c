@@ -299,6 +299,14 @@ int sd_sim_load_state(sd_sim *s) {
       in->ctx.in_state_io = 1;
       int rc = in->desc->load(in->self, &in->host);
       in->ctx.in_state_io = 0;
+      if (rc > 0) { /* state_read: a key absent, or of another size */
+        sd_diag_error(s->diag, pipe_mark(s),
+                      "a saved key is missing or has another size: the checkpoint was written by "
+                      "another version of the module",
+                      "restart from a checkpoint written by this version",
+                      "module %s could not read its saved state", in->desc->name);
+        return SLSDEM_ERR_INVALID;
+      }
       if (rc)
         return rc;
     }

@@ -7,6 +7,12 @@
  *                                       bulk packing fraction (the 5000 case of the test)
  *   bench_dynamics freeze [n]           the same pour with and without freezing of the deep
  *                                       bed: wall time and packing fraction
+ *   bench_dynamics free [steps]         free flight: a falling cloud landing on a floor and a
+ *                                       granular gas (16250 grains each, friction 0.5), with
+ *                                       it off, marks until the rebuild only, and with
+ *                                       coast_reach 0.25 (the module default is 0): particle-
+ *                                       steps per CPU-second and the share in free flight,
+ *                                       median of 3, one thread
  * bench/dynamics/lammps_compare.sh runs the throughput bed in LAMMPS. */
 #include "../../tests/validation/dynamics_common/pour.h"
 #include <math.h>
@@ -165,16 +171,69 @@ static void freeze(size_t n) {
   }
 }
 
+static void free_flight(long steps) {
+  printf("free flight: 25 x 25 x 26 grains of 50 um on a jittered lattice (spacing 1.3 d), "
+         "Hertz-Tsuji e = 0.5, friction 0.5, dt = 0.02 t_c(1 m/s), %ld steps, one thread, "
+         "median of 3\n",
+         steps);
+  printf("%-5s %-22s | %14s %10s %10s\n", "scene", "free flight", "p-steps/CPU-s", "in flight",
+         "contacts");
+  const char *scenes[] = {"pour", "gas"};
+  for (int scene = 0; scene < 2; scene++)
+    for (int mode = 0; mode < 3; mode++) {
+      double tc[3], share = 0.0;
+      long long contacts = 0;
+      size_t n = 0;
+      for (int rep = 0; rep < 3; rep++) {
+        const double r = 25e-6;
+        double lo[3], hi[3];
+        cloud_box(25, 26, r, lo, hi);
+        slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC,
+                                SLSDEM_BOUNDARY_WALL};
+        dem_world w;
+        world_init(&w, lo, hi, b, -9.81, SD_DEM_HERTZ, 1, 0, 0);
+        w.mat[0].friction = 0.5;
+        world_prepare(&w);
+        w.model.threads = 1;
+        w.continuous = 1;
+        w.coast = mode > 0;
+        cloud_fill(&w, 25, 26, r, scene);
+        w.coast_reach = mode == 2 ? 0.25 * w.nb.skin : 0.0;
+        sd_dem_arrays a;
+        world_arrays(&w, &a);
+        double dt = sd_dem_stable_dt(&w.model, &a, 1.0, 0.02, 0.2);
+        sd_dem_report rep_out;
+        world_step(&w, dt, 0, &rep_out);
+        long long c0s = w.coasting_steps;
+        double c0 = cpu_now();
+        for (long k = 0; k < steps; k++)
+          world_step(&w, dt, 0, &rep_out);
+        tc[rep] = cpu_now() - c0;
+        n = w.p.set.n;
+        share = (double)(w.coasting_steps - c0s) / ((double)n * (double)steps);
+        contacts = rep_out.contacts;
+        world_free(&w);
+      }
+      qsort(tc, 3, sizeof *tc, cmp);
+      const char *names[] = {"off", "until the rebuild", "coast_reach 0.25"};
+      printf("%-5s %-22s | %14.3e %9.1f%% %10lld\n", scenes[scene], names[mode],
+             (double)n * (double)steps / tc[1], 100.0 * share, contacts);
+    }
+}
+
 int main(int argc, char **argv) {
   const char *mode = argc > 1 ? argv[1] : "throughput";
   if (!strcmp(mode, "throughput"))
     throughput(argc > 2 ? atol(argv[2]) : 1000, argc > 3 && !strcmp(argv[3], "1"));
   else if (!strcmp(mode, "packing"))
     packing(argc > 2 ? (size_t)atol(argv[2]) : 5000);
+  else if (!strcmp(mode, "free"))
+    free_flight(argc > 2 ? atol(argv[2]) : 2000);
   else if (!strcmp(mode, "freeze"))
     freeze(argc > 2 ? (size_t)atol(argv[2]) : 5000);
   else {
-    fprintf(stderr, "usage: bench_dynamics throughput [steps] | packing [n] | freeze [n]\n");
+    fprintf(stderr,
+            "usage: bench_dynamics throughput [steps] | packing [n] | freeze [n] | free [steps]\n");
     return 2;
   }
   return 0;

@@ -54,6 +54,8 @@ typedef struct dem_module {
   size_t coast_cap;
   int64_t coast_builds;  /* the build the marks belong to (-1: none) */
   double coast_time;     /* s: when they were made (a retried step goes back) */
+  double coast_reach;    /* fraction of the skin (parameter) */
+  double coast_moved;    /* m: bound on any grain's travel since the marking */
   double coasting_steps; /* sum over steps of the rows moved in free flight */
   double coast_breaks;
 } dem_module;
@@ -121,6 +123,12 @@ static const slsdem_param_spec dem_params[] = {
      "next one (no listed pair in contact or closing, none within the skin of a wall, and the "
      "same for their listed partners) move ballistically in a lean pass and skip the contact "
      "loop; the results are bit for bit those without it"},
+    {"coast_reach", SLSDEM_PARAM_REAL, "0.0", 0, 1, SLSDEM_PARAM_RANGED, NULL, "1",
+     "free flight also for grains whose listed pairs are farther than twice this fraction of "
+     "the skin (or, nearer, not closing on a free partner), for as long as no grain has "
+     "travelled that far since the marking; the step proposal then no longer sees those far "
+     "pairs, so the steps (and bits) differ from a run without it; 0: only grains free until "
+     "the next rebuild (the same bits)"},
     {"freeze_interval", SLSDEM_PARAM_INT, "1000", 1, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
      "steps between re-evaluations of the frozen set"},
 };
@@ -204,6 +212,7 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->freeze_interval = host->param_int(ctx, "freeze_interval");
   m->coast = host->param_bool(ctx, "coast") && SLSDEM_HOST_HAS(host, neighbour_builds);
   m->coast_builds = -1;
+  m->coast_reach = host->param_real(ctx, "coast_reach");
   md->blade = host->param_bool(ctx, "blade");
   md->blade_v = host->param_real(ctx, "blade_speed");
   md->blade_z = host->param_real(ctx, "blade_height");
@@ -443,8 +452,11 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
       m->coast_rows = c;
       m->coast_cap = a.n;
     }
-    if (builds != m->coast_builds || step->t < m->coast_time) {
-      (void)sd_dem_mark_coasting(&m->model, &a, skin, m->coast_rows);
+    double reach = m->coast_reach * skin;
+    if (builds != m->coast_builds || step->t < m->coast_time ||
+        (reach > 0.0 && m->coast_moved > reach)) {
+      (void)sd_dem_mark_coasting(&m->model, &a, skin, reach, m->coast_rows);
+      m->coast_moved = 0.0;
       m->coast_builds = builds;
       m->coast_time = step->t;
       a.continues = 0; /* rows that coasted have no packed row */
@@ -460,6 +472,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   m->steps++;
   m->particle_steps += (double)rep.n_moving;
   m->coasting_steps += (double)rep.n_coasting;
+  m->coast_moved += step->dt * rep.max_drift_speed;
   if (rep.coast_breaks) { /* the premise failed (never expected): classify anew */
     m->coast_breaks += (double)rep.coast_breaks;
     m->coast_builds = -1;

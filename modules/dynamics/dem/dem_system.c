@@ -316,15 +316,28 @@ static inline void contact_point_velocity(const double *vi, const double *vj, do
  * and the time its gap would take to close, for the step proposal. */
 static inline void note_approach(step_stats *st, double dx, double dy, double dz, double d2,
                                  double rs, const double *vi, const double *vj) {
+  double dot = dx * (vi[0] - vj[0]) + dy * (vi[1] - vj[1]) + dz * (vi[2] - vj[2]);
+  if (!(dot > 0.0))
+    return;
+  /* The closing speed is dot / d and the time to contact (d - rs) d / dot.
+   * Most pairs change neither the largest speed nor the shortest time, so
+   * the square root and the divisions are taken only for a pair that passes
+   * a test without them, with a margin far above rounding: the result is
+   * that of computing every pair. (d - rs) >= (d2 - rs^2) / (2 d), so the
+   * time is at least (d2 - rs^2) / (2 dot). */
+  const double margin = 1.0 + 1e-9;
+  double av = st->approach_v, at = st->approach_t;
+  int speed = dot * dot * margin > av * av * d2;
+  int time = !(d2 - rs * rs >= 2.0 * dot * at * margin);
+  if (!(speed | time))
+    return;
   double d = sqrt(d2);
-  double w = (dx * (vi[0] - vj[0]) + dy * (vi[1] - vj[1]) + dz * (vi[2] - vj[2])) / d;
-  if (w > 0.0) {
-    if (w > st->approach_v)
-      st->approach_v = w;
-    double tgap = (d - rs) / w;
-    if (tgap < st->approach_t)
-      st->approach_t = tgap;
-  }
+  double w = dot / d;
+  if (w > av)
+    st->approach_v = w;
+  double tgap = (d - rs) / w;
+  if (tgap < at)
+    st->approach_t = tgap;
 }
 
 /* One listed pair: 1 and the force on i, the torques on i and j in out[9]
@@ -430,9 +443,13 @@ static inline void note_wall_approach(step_stats *st, double delta, double towar
   if (towards > 0.0) {
     if (towards > st->approach_v)
       st->approach_v = towards;
-    double tgap = -delta / towards;
-    if (tgap < st->approach_t)
-      st->approach_t = tgap;
+    /* divide only when the quotient can be the new minimum (the margin keeps
+     * every candidate the rounding of the product could hide) */
+    if (!(-delta > st->approach_t * towards * (1.0 + 1e-9))) {
+      double tgap = -delta / towards;
+      if (tgap < st->approach_t)
+        st->approach_t = tgap;
+    }
   }
 }
 
@@ -440,9 +457,7 @@ static inline void note_wall_approach(step_stats *st, double delta, double towar
  * the same predicted velocity), without the packed row it does not need.
  * Returns 1 if the row touches a wall: the classification's premise failed. */
 static inline int coast_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
-                                double half_prev, step_stats *st) {
-  double ri = a->r[i];
-  double mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
+                                double half_prev, double ri, double im, step_stats *st) {
   double pos[3] = {a->x[i], a->y[i], a->z[i]};
   double v[3] = {a->vx[i] + half_prev * a->fx[i] * im, a->vy[i] + half_prev * a->fy[i] * im,
                  a->vz[i] + half_prev * a->fz[i] * im};
@@ -905,7 +920,7 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
  * the sums stay in registers: no store through the field pointers can alias
  * them). */
 typedef struct row_sums {
-  double ke, ke_spin, v2, gpe, fratio; /* the two energies summed in this order */
+  double ke, ke_spin, v2, drift2, gpe, fratio; /* the two energies summed in this order */
   int bad;
 } row_sums;
 
@@ -914,7 +929,7 @@ typedef struct row_sums {
  * body for the full and the coasting pass, so both give the same bits. */
 /* The report's sums over the moving rows, in row order. */
 typedef struct pass_sums {
-  double ke, vmax2, gpe, fratio;
+  double ke, vmax2, drift2, gpe, fratio;
   int bad;
 } pass_sums;
 
@@ -922,6 +937,7 @@ static inline void sums_add(pass_sums *s, row_sums r) {
   s->ke += r.ke;
   s->ke += r.ke_spin;
   s->vmax2 = r.v2 > s->vmax2 ? r.v2 : s->vmax2;
+  s->drift2 = r.drift2 > s->drift2 ? r.drift2 : s->drift2;
   s->gpe += r.gpe;
   s->fratio += r.fratio;
   s->bad |= r.bad;
@@ -942,12 +958,15 @@ static inline void store_force(sd_dem_arrays *a, size_t i, const double *fk, int
 static inline __attribute__((always_inline)) row_sums
 kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, const double *fk,
            double half_prev, double h, double dt, int rot, int energies, double g_norm) {
-  row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0};
+  row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0};
   double mi = pk[4], im = 1.0 / mi;
   store_force(a, i, fk, rot);
-  if (g_norm > 0.0 && !a->no_balance) /* each grain counts at most 1: a few ringing rattlers
-                                         do not outweigh a static bed */
-    acc.fratio = fmin(1.0, sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm);
+  if (g_norm > 0.0 && !a->no_balance) {
+    /* each grain counts at most 1: a few ringing rattlers do not outweigh a
+     * static bed (min as a select: fmin is a library call here) */
+    double q = sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm;
+    acc.fratio = q < 1.0 ? q : 1.0;
+  }
   double vx = a->vx[i] + half_prev * fk[0] * im;
   double vy = a->vy[i] + half_prev * fk[1] * im;
   double vz = a->vz[i] + half_prev * fk[2] * im;
@@ -962,6 +981,7 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
   a->vx[i] = vx;
   a->vy[i] = vy;
   a->vz[i] = vz;
+  acc.drift2 = vx * vx + vy * vy + vz * vz;
   double p[3] = {pk[0] + dt * vx, pk[1] + dt * vy, pk[2] + dt * vz};
   for (int ax = 0; ax < 3; ax++)
     if (m->periodic[ax] && (p[ax] < m->lo[ax] || p[ax] >= m->hi[ax])) {
@@ -1031,7 +1051,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       stats_init(&local);
 #pragma omp for schedule(static) reduction(+ : breaks)
       for (size_t i = 0; i < n; i++) {
-        if (coast && coast[i] && !coast_prepare(m, a, i, half_prev, &local))
+        if (coast && coast[i] &&
+            !coast_prepare(m, a, i, half_prev, a->r[i], 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]),
+                           &local))
           continue;
         if (coast && coast[i]) { /* on a wall after all: the full pass */
           coast[i] = 0;
@@ -1044,7 +1066,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     }
   } else {
     for (size_t i = 0; i < n; i++) {
-      if (coast && coast[i] && !coast_prepare(m, a, i, half_prev, &st))
+      if (coast && coast[i] &&
+          !coast_prepare(m, a, i, half_prev, a->r[i], 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]),
+                         &st))
         continue;
       if (coast && coast[i]) { /* on a wall after all: the full pass */
         coast[i] = 0;
@@ -1138,7 +1162,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   double pre_wall_e = 0.0;
   size_t pre_breaks = 0;
   size_t coasting = 0;
-  pass_sums sum = {0.0, 0.0, 0.0, 0.0, 0};
+  pass_sums sum = {0.0, 0.0, 0.0, 0.0, 0.0, 0};
   for (size_t i = 0; i < n; i++) {
     if (coast && coast[i]) {
       /* free flight: the force is m g and nothing else, computed as the full
@@ -1150,7 +1174,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       sums_add(&sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
       moving++;
       coasting++;
-      if (prepare_next && coast_prepare(m, a, i, h, &pre)) {
+      if (prepare_next && coast_prepare(m, a, i, h, ri, 1.0 / mi, &pre)) {
         coast[i] = 0; /* on a wall after all: the next step takes it in full */
         pre_breaks++;
         pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
@@ -1189,6 +1213,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   }
   rep->kinetic = sum.ke;
   rep->max_speed = sqrt(sum.vmax2);
+  rep->max_drift_speed = sqrt(sum.drift2);
   rep->elastic = pair_e + wall_e;
   rep->gravity_pe = sum.gpe;
   rep->n_moving = moving;
@@ -1206,47 +1231,62 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   return 0;
 }
 
-size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin, uint8_t *coast) {
+size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin, double reach,
+                            uint8_t *coast) {
   size_t n = a->n, np = a->n_pairs;
-  if (m->blade || !(skin > 0.0)) {
+  /* how far a row can move while the marks hold: until the rebuild at most
+   * skin / 2 from its place at the last build, so at most skin from here;
+   * with a reach, also at most that (the caller's part of the bargain) */
+  double lim = reach > 0.0 ? fmin(reach, skin) : skin;
+  uint8_t *link = np ? malloc(np) : NULL;
+  if (m->blade || !(skin > 0.0) || (np && !link)) {
     memset(coast, 0, n);
+    free(link);
     return 0;
   }
-  /* walls: until the rebuild a row moves at most skin / 2 from its place at
-   * the last build, so at most skin from where it is now */
   for (size_t i = 0; i < n; i++) {
     int ok = !(a->frozen && a->frozen[i]);
     double pos[3] = {a->x[i], a->y[i], a->z[i]}, ri = a->r[i];
     for (int ax = 0; ax < 3 && ok; ax++)
       if (m->wall[ax])
-        ok = pos[ax] - m->lo[ax] - ri > skin && m->hi[ax] - pos[ax] - ri > skin;
+        ok = pos[ax] - m->lo[ax] - ri > lim && m->hi[ax] - pos[ax] - ri > lim;
     coast[i] = (uint8_t)ok;
   }
-  /* listed pairs: apart (with a margin far above rounding) and not closing */
+  /* listed pairs: in contact (or within a margin far above rounding) or near
+   * (gap <= 2 lim: both rows moving lim could close it) and closing: neither
+   * row coasts; near and not closing: both or neither (two coasting rows
+   * feel only gravity, so their separation changes linearly and does not
+   * shrink); farther: no constraint */
   for (size_t q = 0; q < np; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    link[q] = 0;
     if (!(coast[i] | coast[j]))
       continue;
     double d[3] = {a->x[j] - a->x[i], a->y[j] - a->y[i], a->z[j] - a->z[i]};
     for (int c = 0; c < 3; c++)
       d[c] = slsdem_min_image(d[c], m->length[c], m->periodic[c]);
     double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rs = a->r[i] + a->r[j];
+    if (d2 > (rs + 2.0 * lim) * (rs + 2.0 * lim))
+      continue;
     double closing =
         d[0] * (a->vx[i] - a->vx[j]) + d[1] * (a->vy[i] - a->vy[j]) + d[2] * (a->vz[i] - a->vz[j]);
     if (!(d2 > rs * rs * (1.0 + 1e-9)) || !(closing <= 0.0))
       coast[i] = coast[j] = 0;
+    else
+      link[q] = 1;
   }
-  /* a partner that does not coast may move anyhow: so does not the row */
+  /* a linked partner that does not coast may move anyhow: so does not the row */
   for (int changed = 1; changed;) {
     changed = 0;
     for (size_t q = 0; q < np; q++) {
       size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-      if (coast[i] != coast[j]) {
+      if (link[q] && coast[i] != coast[j]) {
         coast[i] = coast[j] = 0;
         changed = 1;
       }
     }
   }
+  free(link);
   size_t count = 0;
   for (size_t i = 0; i < n; i++)
     count += coast[i];

@@ -105,6 +105,7 @@ typedef struct sd_dem_report {
   double elastic;         /* J stored in contacts and walls (if asked) */
   double gravity_pe;      /* J: -sum m g.x (if asked) */
   double max_speed;       /* m/s */
+  double max_drift_speed; /* m/s: largest |v| of the drift just made (half-step velocity) */
   double max_overlap_rel; /* largest overlap / smaller radius */
   size_t n_moving;        /* particles integrated (not frozen) */
   double force_ratio;     /* mean of min(1, |F_i| / (m_i |g|)) over moving particles (0
@@ -168,19 +169,25 @@ size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double dept
                             double speed);
 
 /* Free flight. Marks in coast[] (a->n entries) the rows that cannot touch
- * anything before the pair list is next rebuilt, given that until then no
- * row moves more than skin / 2 from where it was at the last build (what the
- * neighbour check guarantees): not frozen, farther than skin from every wall
- * (no blade), no listed pair in contact or closing, and every listed partner
- * coasting too. Two coasting partners feel the same gravity and nothing else,
- * so their separation changes linearly and never shrinks; pairs not listed
- * cannot close their gap before the rebuild. sd_dem_step then moves these
- * rows exactly as the full pass would (force m g, no torque) in a lean pass,
- * skips their pairs, and gives the same bits as without coasting. Zeroes the
- * tangential history of the pairs it takes out (the full pass releases the
- * spring of a pair not in contact). Call it after each rebuild, with the
- * velocities as the last step left them. Returns the coasting count. */
-size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin, uint8_t *coast);
+ * anything while the marks hold: until the pair list is next rebuilt (no row
+ * moves more than skin / 2 from where it was at the last build, what the
+ * neighbour check guarantees), and, when reach > 0, while no row has moved
+ * more than reach since the marking (the caller tracks it, from
+ * sd_dem_report.max_drift_speed, and marks anew before it could). Let lim be
+ * the smaller of the two distances. A marked row is not frozen, is farther
+ * than lim from every wall (no blade), has no listed pair in contact, and no
+ * listed pair within 2 lim (gap) that is closing or whose partner is not
+ * marked. Two marked partners feel the same gravity and nothing else, so
+ * their separation changes linearly and, not closing now, never shrinks; an
+ * unmarked partner farther than 2 lim cannot close the gap, nor can a pair
+ * not listed. sd_dem_step then moves these rows exactly as the full pass
+ * would (force m g, no torque) in a lean pass, skips their pairs, and gives
+ * the same bits as without marks. Zeroes the tangential history of the pairs
+ * it takes out (the full pass releases the spring of a pair not in
+ * contact). Call it with the velocities as the last step left them. Returns
+ * the marked count. */
+size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin, double reach,
+                            uint8_t *coast);
 
 /* Rows whose centre is farther than their radius outside an open side.
  * Fills rows (capacity a->n) and returns how many. */

@@ -28,12 +28,13 @@ typedef struct outcome {
   size_t ballistic_grains;
 } outcome;
 
-enum { POUR = 0, GAS = 1 };
+enum { POUR = CLOUD_POUR, GAS = CLOUD_GAS };
 
-static void run(int scene, sd_dem_law law, int coast, int threads, int nx, int nz, int steps,
-                outcome *out) {
-  const double r = 25e-6, a = 2.6 * r, jitter = 0.25 * r;
-  double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 2) * a};
+static void run(int scene, sd_dem_law law, int coast, double reach, int threads, int nx, int nz,
+                int steps, outcome *out) {
+  const double r = 25e-6;
+  double lo[3], hi[3];
+  cloud_box(nx, nz, r, lo, hi);
   slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL};
   dem_world w;
   world_init(&w, lo, hi, b, -9.81, law, 1, 0, 0);
@@ -43,27 +44,11 @@ static void run(int scene, sd_dem_law law, int coast, int threads, int nx, int n
   w.model.threads = threads;
   w.continuous = 1;
   w.coast = coast;
-  /* a jittered lattice: no overlaps (the jitter is below (a - 2 r) / 2 per axis) */
-  for (int k = 0; k < nz; k++)
-    for (int j = 0; j < nx; j++)
-      for (int i = 0; i < nx; i++) {
-        slsdem_rng rng;
-        slsdem_rng_init(&rng, 11, 0, (uint64_t)((k * nx + j) * nx + i));
-        double d[3];
-        for (int c = 0; c < 3; c++)
-          d[c] = jitter * (2.0 * slsdem_rng_u01(&rng) - 1.0);
-        world_add(&w, (i + 0.5) * a + d[0], (j + 0.5) * a + d[1], r * 1.02 + k * a + jitter + d[2],
-                  r, 0);
-      }
+  cloud_fill(&w, nx, nz, r, scene);
   size_t n = w.p.set.n;
+  w.coast_reach = reach * w.nb.skin;
   double *v[3] = {world_real(&w, "velocity", 0), world_real(&w, "velocity", 1),
                   world_real(&w, "velocity", 2)};
-  for (size_t i = 0; i < n; i++) {
-    slsdem_rng rng;
-    slsdem_rng_init(&rng, 12, 0, i);
-    for (int c = 0; c < 3; c++)
-      v[c][i] = scene == POUR ? (c == 2 ? -0.5 : 0.0) : 1.0 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
-  }
   double *z = world_real(&w, "position", 2);
   double *z0 = malloc(n * sizeof *z0), *vz0 = malloc(n * sizeof *vz0);
   int *touched = calloc(n, sizeof *touched);
@@ -105,12 +90,13 @@ static void run(int scene, sd_dem_law law, int coast, int threads, int nx, int n
   out->breaks = w.coast_breaks;
   out->worst_ballistic = worst;
   out->ballistic_grains = free_grains;
-  printf("%s, law %d, coasting %s, %d thread(s): %zu grains, %d steps of %.3g s, %lld "
+  printf("%s, law %d, coasting %s (reach %.2f skin), %d thread(s): %zu grains, %d steps of %.3g s, "
+         "%lld "
          "neighbour builds, %lld contacts at the end, %.1f %% of the row-steps in free flight, "
          "%zu grains never touched (worst |z - exact| %.3g m)\n",
-         scene == POUR ? "pour" : "gas", (int)law, coast ? "on" : "off", threads, n, steps, dt,
-         (long long)w.nb.builds, rep.contacts, 100.0 * (double)w.coasting_steps / (double)row_steps,
-         free_grains, worst);
+         scene == POUR ? "pour" : "gas", (int)law, coast ? "on" : "off", reach, threads, n, steps,
+         dt, (long long)w.nb.builds, rep.contacts,
+         100.0 * (double)w.coasting_steps / (double)row_steps, free_grains, worst);
   free(z0);
   free(vz0);
   free(touched);
@@ -137,20 +123,31 @@ int main(void) {
       {GAS, SD_DEM_LINEAR, 14, 14, 3000, 1},
   };
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-    outcome off, on, on2;
-    run(cases[c].scene, cases[c].law, 0, 1, cases[c].nx, cases[c].nz, cases[c].steps, &off);
-    run(cases[c].scene, cases[c].law, 1, 1, cases[c].nx, cases[c].nz, cases[c].steps, &on);
-    size_t d = differences(&off, &on);
-    printf("  %zu of %zu state values differ with and without coasting\n", d, 12 * off.n);
-    CHECK(d == 0);
-    CHECK(on.breaks == 0);
-    CHECK(on.ballistic_grains > 0);
-    CHECK(on.worst_ballistic <= 1e-14);
-    /* a pour flies free mostly, a gas less; both must coast for the test to mean anything */
-    double share = (double)on.coasting_steps / (double)on.row_steps;
-    CHECK(share > (cases[c].scene == POUR ? 0.5 : 0.05));
+    outcome off;
+    run(cases[c].scene, cases[c].law, 0, 0.0, 1, cases[c].nx, cases[c].nz, cases[c].steps, &off);
+    /* marks until the rebuild only, and with a reach (the module's default) */
+    const double reaches[] = {0.0, 0.25};
+    double share[2];
+    for (int k = 0; k < 2; k++) {
+      outcome on;
+      run(cases[c].scene, cases[c].law, 1, reaches[k], 1, cases[c].nx, cases[c].nz, cases[c].steps,
+          &on);
+      size_t d = differences(&off, &on);
+      printf("  %zu of %zu state values differ with and without coasting\n", d, 12 * off.n);
+      CHECK(d == 0);
+      CHECK(on.breaks == 0);
+      CHECK(on.ballistic_grains > 0);
+      CHECK(on.worst_ballistic <= 1e-14);
+      share[k] = (double)on.coasting_steps / (double)on.row_steps;
+      free(on.state);
+    }
+    /* a pour flies free mostly, a gas less; both must coast for the test to mean anything,
+     * and a reach can only add grains */
+    CHECK(share[0] > (cases[c].scene == POUR ? 0.5 : 0.05));
+    CHECK(share[1] >= share[0]);
     if (cases[c].threads > 1) {
-      run(cases[c].scene, cases[c].law, 1, cases[c].threads, cases[c].nx, cases[c].nz,
+      outcome on2;
+      run(cases[c].scene, cases[c].law, 1, 0.25, cases[c].threads, cases[c].nx, cases[c].nz,
           cases[c].steps, &on2);
       size_t d2 = differences(&off, &on2);
       printf("  %zu of %zu state values differ between one thread without coasting and two "
@@ -160,7 +157,6 @@ int main(void) {
       free(on2.state);
     }
     free(off.state);
-    free(on.state);
   }
   return sd_test_finish("validation_dynamics_coasting");
 }

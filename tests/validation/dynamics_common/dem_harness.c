@@ -2,6 +2,7 @@
 #include "dem_harness.h"
 
 #include <slsdem/errors.h>
+#include <slsdem/random.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -136,9 +137,11 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
       w->coast_rows = realloc(w->coast_rows, a.n + 1);
       w->coast_cap = a.n;
     }
-    if (w->coast_builds != w->nb.builds) {
-      sd_dem_mark_coasting(&w->model, &a, w->nb.skin, w->coast_rows);
+    if (w->coast_builds != w->nb.builds ||
+        (w->coast_reach > 0.0 && w->coast_moved > w->coast_reach)) {
+      sd_dem_mark_coasting(&w->model, &a, w->nb.skin, w->coast_reach, w->coast_rows);
       w->coast_builds = w->nb.builds;
+      w->coast_moved = 0.0;
       a.continues = 0; /* rows that coasted have no packed row */
     }
     a.coast = w->coast_rows;
@@ -146,6 +149,7 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   if ((rc = sd_dem_step(&w->model, &a, &w->scratch, dt, energies, rep)) != 0)
     return rc;
   w->coasting_steps += (long long)rep->n_coasting;
+  w->coast_moved += dt * rep->max_drift_speed;
   w->coast_breaks += (long long)rep->coast_breaks;
   if (rep->coast_breaks)
     w->coast_builds = -1; /* classify anew */
@@ -173,4 +177,36 @@ void world_free(dem_world *w) {
   sd_dem_model_free(&w->model);
   sd_dem_scratch_free(&w->scratch);
   free(w->coast_rows);
+}
+
+void cloud_box(int nx, int nz, double r, double lo[3], double hi[3]) {
+  const double a = 2.6 * r;
+  lo[0] = lo[1] = lo[2] = 0.0;
+  hi[0] = hi[1] = nx * a;
+  hi[2] = (nz + 2) * a;
+}
+
+void cloud_fill(dem_world *w, int nx, int nz, double r, int scene) {
+  const double a = 2.6 * r, jitter = 0.25 * r; /* jitter < (a - 2 r) / 2: no overlaps */
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < nx; j++)
+      for (int i = 0; i < nx; i++) {
+        slsdem_rng rng;
+        slsdem_rng_init(&rng, 11, 0, (uint64_t)((k * nx + j) * nx + i));
+        double d[3];
+        for (int c = 0; c < 3; c++)
+          d[c] = jitter * (2.0 * slsdem_rng_u01(&rng) - 1.0);
+        world_add(w, (i + 0.5) * a + d[0], (j + 0.5) * a + d[1], r * 1.02 + k * a + jitter + d[2],
+                  r, 0);
+      }
+  size_t n = w->p.set.n;
+  double *v[3] = {world_real(w, "velocity", 0), world_real(w, "velocity", 1),
+                  world_real(w, "velocity", 2)};
+  for (size_t i = 0; i < n; i++) {
+    slsdem_rng rng;
+    slsdem_rng_init(&rng, 12, 0, i);
+    for (int c = 0; c < 3; c++)
+      v[c][i] =
+          scene == CLOUD_POUR ? (c == 2 ? -0.5 : 0.0) : 1.0 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
+  }
 }

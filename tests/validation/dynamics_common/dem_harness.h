@@ -24,6 +24,8 @@ typedef struct dem_world {
   int rows_changed; /* the last step removed particles */
   /* 1: free flight (sd_dem_mark_coasting after each neighbour build) */
   int coast;
+  double coast_reach; /* m, 0: marks last until the rebuild only */
+  double coast_moved; /* m: largest travel since the marking (bound) */
   uint8_t *coast_rows;
   int64_t coast_builds; /* the build the marks belong to */
   size_t coast_cap;
@@ -40,6 +42,15 @@ size_t world_add(dem_world *w, double x, double y, double z, double r, int32_t m
  * through open sides. Returns 0 or an error. */
 int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep);
 void world_free(dem_world *w);
+
+/* Free-flight scenes (tests/validation/dynamics_coasting, bench_dynamics free): nx x nx x nz
+ * grains of radius r on a lattice of spacing 2.6 r, jittered by up to r / 4 per axis (no
+ * overlaps), in a periodic box with a floor and a lid one spacing above and two below the
+ * cloud; a pour moves all at -0.5 m/s along z, a gas at random velocities of up to 1 m/s per
+ * axis. World already initialised with its box from cloud_box. */
+enum { CLOUD_POUR = 0, CLOUD_GAS = 1 };
+void cloud_box(int nx, int nz, double r, double lo[3], double hi[3]);
+void cloud_fill(dem_world *w, int nx, int nz, double r, int scene);
 
 double *world_real(dem_world *w, const char *name, int c);
 /* Kernel views of the current store. */
