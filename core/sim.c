@@ -254,8 +254,38 @@ int sd_sim_save_state(sd_sim *s) {
   return rc;
 }
 
+static int has_event(const sd_sim *s, const char *name, int with_index) {
+  for (size_t k = 0; k < s->n_events; k++)
+    if (!strcmp(s->events[k].name, name) && (!with_index || s->events[k].index >= 0))
+      return 1;
+  return 0;
+}
+
+/* The next frame and checkpoint after now, if none is queued (index k at
+ * k x every, as the chains in deliver() number them). */
+static int restart_chains(sd_sim *s) {
+  const sd_pipeline *p = s->pipe;
+  double every = p->output.frame_every;
+  int rc = 0;
+  if (p->output.file && every > 0 && !has_event(s, "output", 1)) {
+    int64_t k = (int64_t)floor(s->t / every * (1.0 + 1e-12)) + 1;
+    double next = (double)k * every;
+    if (next <= p->run.end_time * (1 + 1e-12))
+      rc = sd_sim_push_event(s, "output", next < p->run.end_time ? next : p->run.end_time, k);
+  }
+  double ck = p->output.checkpoint_every;
+  if (rc == 0 && p->output.checkpoint_file && ck > 0 && !has_event(s, "checkpoint", 0)) {
+    int64_t k = (int64_t)floor(s->t / ck * (1.0 + 1e-12)) + 1;
+    double next = (double)k * ck;
+    if (next < p->run.end_time)
+      rc = sd_sim_push_event(s, "checkpoint", next, k);
+  }
+  return rc;
+}
+
 int sd_sim_load_state(sd_sim *s) {
   clock_state cs;
+  uint64_t end_seq = 0;
   if (sd_sim_blob_get(s, "core", "clock", &cs, sizeof cs) != 0)
     return SLSDEM_ERR_INVALID;
   s->t = cs.t;
@@ -278,13 +308,26 @@ int sd_sim_load_state(sd_sim *s) {
     char *name = strndup((char *)b->data + 24, b->bytes - 24);
     if (!name)
       return SLSDEM_ERR_NOMEM;
+    if (!strcmp(name, "end")) { /* the end is this run's (run.end_time), not the saved run's */
+      end_seq = seq;
+      free(name);
+      continue;
+    }
     s->event_seq = seq;
     int rc = sd_sim_push_event(s, name, t, index);
     free(name);
     if (rc)
       return rc;
   }
+  s->event_seq = end_seq;
+  int rc_end = sd_sim_push_event(s, "end", s->pipe->run.end_time, -1);
   s->event_seq = cs.event_seq;
+  if (rc_end)
+    return rc_end;
+  /* a run restarted with a later end: the saved run's frame and checkpoint
+   * chains stopped at its own end, so start them again from now */
+  if ((rc_end = restart_chains(s)) != 0)
+    return rc_end;
   for (size_t k = 0; k < s->n_inst; k++) {
     sd_instance *in = &s->inst[k];
     double st[3];

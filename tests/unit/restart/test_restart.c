@@ -1,5 +1,8 @@
 /* Restart: a run with a checkpoint half-way equals, bit for bit in every
- * field, pair field and module state, the run restarted from that checkpoint. */
+ * field, pair field and module state, the run restarted from that checkpoint.
+ * And a run that ended at the checkpoint, restarted with a later end, goes on
+ * to the new end (the saved end does not stop it) and to the same bits, and
+ * its checkpoints go on too. */
 #include "loader.h"
 #include "sd_test.h"
 #include "sim.h"
@@ -99,6 +102,53 @@ int main(int argc, char **argv) {
   CHECK(a.n_metrics == 2 && b.n_metrics == 2);
   for (size_t k = 0; k < a.n_metrics && k < b.n_metrics; k++)
     CHECK(memcmp(&a.metrics[k].value, &b.metrics[k].value, sizeof(double)) == 0);
+
+  /* Run D ends at 1e-4 s, writing its checkpoint there; E restarts from it
+   * with the end of A: the same bits as A. F goes on to 3e-4 s with
+   * checkpoints: the chain starts again (one at 2e-4 s). */
+  char ckpt_d[4096], ckpt_f[4096];
+  snprintf(ckpt_d, sizeof ckpt_d, "%s/restart_test_d.ckpt.h5", argv[2]);
+  snprintf(ckpt_f, sizeof ckpt_f, "%s/restart_test_f.ckpt.h5", argv[2]);
+  unlink(ckpt_f);
+  {
+    sd_sim dsim, esim, fsim;
+    sd_pipeline pd = p;
+    pd.run.end_time = 1e-4;
+    pd.output.checkpoint_file = ckpt_d;
+    CHECK(sd_sim_init(&dsim, &pd, &l, &d) == 0);
+    sd_run_output *rd = NULL;
+    CHECK(sd_run_output_open(&rd, &dsim, NULL, 0, &d) == 0);
+    CHECK(sd_sim_run(&dsim) == 0);
+    CHECK(sd_run_output_finish(rd, &dsim, 0, &d) == 0);
+    CHECK(access(ckpt_d, R_OK) == 0);
+    sd_pipeline pe = p;
+    pe.output.checkpoint_file = NULL;
+    CHECK(sd_sim_init(&esim, &pe, &l, &d) == 0);
+    CHECK(sd_sim_restart(&esim, ckpt_d, &d) == 0);
+    CHECK(sd_sim_run(&esim) == 0);
+    printf("ended at 1e-4 s and restarted with end 2e-4 s: t = %.9g s after %lld steps (the "
+           "continuous run: %.9g s, %lld steps)\n",
+           esim.t, (long long)esim.step, a.t, (long long)a.step);
+    CHECK(esim.t == a.t && esim.step == a.step);
+    CHECK(same_set(&a.particles.set, &esim.particles.set));
+    CHECK(same_set(&a.pairs.set, &esim.pairs.set));
+    sd_pipeline pf = p;
+    pf.run.end_time = 3e-4;
+    pf.output.checkpoint_file = ckpt_f;
+    CHECK(sd_sim_init(&fsim, &pf, &l, &d) == 0);
+    sd_run_output *rf = NULL;
+    CHECK(sd_run_output_open(&rf, &fsim, NULL, 0, &d) == 0);
+    CHECK(sd_sim_restart(&fsim, ckpt_d, &d) == 0);
+    CHECK(sd_sim_run(&fsim) == 0);
+    CHECK(sd_run_output_finish(rf, &fsim, 0, &d) == 0);
+    CHECK(fsim.t == 3e-4);
+    CHECK(access(ckpt_f, R_OK) == 0);
+    sd_sim_free(&dsim);
+    sd_sim_free(&esim);
+    sd_sim_free(&fsim);
+    unlink(ckpt_d);
+    unlink(ckpt_f);
+  }
 
   /* A checkpoint from another pipeline (a field missing) is refused with a message. */
   sd_sim c;
