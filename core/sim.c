@@ -277,8 +277,8 @@ static int restart_chains(sd_sim *s) {
   if (rc == 0 && p->output.checkpoint_file && ck > 0 && !has_event(s, "checkpoint", 0)) {
     int64_t k = (int64_t)floor(s->t / ck * (1.0 + 1e-12)) + 1;
     double next = (double)k * ck;
-    if (next < p->run.end_time)
-      rc = sd_sim_push_event(s, "checkpoint", next, k);
+    if (next <= p->run.end_time * (1 + 1e-12))
+      rc = sd_sim_push_event(s, "checkpoint", next < p->run.end_time ? next : p->run.end_time, k);
   }
   return rc;
 }
@@ -616,9 +616,11 @@ static int deliver(sd_sim *s, const sd_event *ev) {
       if (rc)
         return rc;
     }
+    /* up to and including the end: a finished run can be extended from it */
     double next = (double)(ev->index + 1) * s->pipe->output.checkpoint_every;
-    if (next < s->pipe->run.end_time)
-      sd_sim_push_event(s, "checkpoint", next, ev->index + 1);
+    if (next <= s->pipe->run.end_time * (1 + 1e-12))
+      sd_sim_push_event(s, "checkpoint",
+                        next < s->pipe->run.end_time ? next : s->pipe->run.end_time, ev->index + 1);
   }
   for (size_t k = 0; k < s->n_inst; k++) {
     sd_instance *in = &s->inst[k];

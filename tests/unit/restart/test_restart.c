@@ -1,8 +1,8 @@
-/* Restart: a run with a checkpoint half-way equals, bit for bit in every
- * field, pair field and module state, the run restarted from that checkpoint.
- * And a run that ended at the checkpoint, restarted with a later end, goes on
- * to the new end (the saved end does not stop it) and to the same bits, and
- * its checkpoints go on too. */
+/* Restart: a run that ended half-way with a checkpoint there, restarted with
+ * the later end of a continuous run, goes on to it (the saved end does not
+ * stop it) and equals the continuous run bit for bit in every field, pair
+ * field and module state; its checkpoints go on too; a checkpoint written at
+ * a run's end holds its final state. */
 #include "loader.h"
 #include "sd_test.h"
 #include "sim.h"
@@ -73,7 +73,7 @@ int main(int argc, char **argv) {
   make_pipeline(&p, &cfg, bed, ckpt, &l);
   CHECK(cfg.desc != NULL);
 
-  /* Run A: to the end, writing the checkpoint half-way (the last one, at 1e-4 s). */
+  /* Run A: to the end, writing checkpoints at 1e-4 s and at its end, 2e-4 s. */
   sd_sim a;
   sd_diag d = {0};
   sd_run_output *ro = NULL;
@@ -84,15 +84,45 @@ int main(int argc, char **argv) {
   CHECK(access(ckpt, R_OK) == 0);
   CHECK(a.step > 40 && a.neighbour_builds > 2); /* the test must exercise rebuilds */
 
-  /* Run B: restart from the checkpoint and finish. */
+  /* Run D: the same pipeline ending at 1e-4 s, with its checkpoint there. */
+  char ckpt_d[4096], ckpt_f[4096];
+  snprintf(ckpt_d, sizeof ckpt_d, "%s/restart_test_d.ckpt.h5", argv[2]);
+  snprintf(ckpt_f, sizeof ckpt_f, "%s/restart_test_f.ckpt.h5", argv[2]);
+  unlink(ckpt_f);
+  sd_sim dsim;
+  sd_pipeline pd = p;
+  pd.run.end_time = 1e-4;
+  pd.output.checkpoint_file = ckpt_d;
+  sd_run_output *rd = NULL;
+  CHECK(sd_sim_init(&dsim, &pd, &l, &d) == 0);
+  CHECK(sd_run_output_open(&rd, &dsim, NULL, 0, &d) == 0);
+  CHECK(sd_sim_run(&dsim) == 0);
+  CHECK(sd_run_output_finish(rd, &dsim, 0, &d) == 0);
+  CHECK(access(ckpt_d, R_OK) == 0);
+
+  /* Run B: restart from D's checkpoint with A's end (the saved end does not
+   * stop it) and finish: the same bits as A. */
   sd_sim b;
-  p.output.checkpoint_file = NULL; /* do not overwrite the checkpoint being compared */
+  char ckpt_b[4096];
+  snprintf(ckpt_b, sizeof ckpt_b, "%s/restart_test_b.ckpt.h5", argv[2]);
+  /* its own file (the chain starts again: one at 2e-4 s, which rebuilds the
+   * pair list there as A's did) */
+  p.output.checkpoint_file = ckpt_b;
+  sd_run_output *rb = NULL;
   CHECK(sd_sim_init(&b, &p, &l, &d) == 0);
-  CHECK(sd_sim_restart(&b, ckpt, &d) == 0);
+  CHECK(sd_run_output_open(&rb, &b, NULL, 0, &d) == 0);
+  CHECK(sd_sim_restart(&b, ckpt_d, &d) == 0);
   CHECK(b.t == 1e-4);
   CHECK(sd_sim_run(&b) == 0);
+  CHECK(sd_run_output_finish(rb, &b, 0, &d) == 0);
+  CHECK(access(ckpt_b, R_OK) == 0);
+  unlink(ckpt_b);
+  p.output.checkpoint_file = NULL; /* the runs below do not overwrite the files compared */
   if (d.text)
     fprintf(stderr, "%s", d.text);
+  printf("ended at 1e-4 s and restarted with end 2e-4 s: t = %.9g s after %lld steps (the "
+         "continuous run: %.9g s, %lld steps)\n",
+         b.t, (long long)b.step, a.t, (long long)a.step);
 
   CHECK(a.t == b.t && a.step == b.step);
   CHECK(same_set(&a.particles.set, &b.particles.set));
@@ -103,35 +133,21 @@ int main(int argc, char **argv) {
   for (size_t k = 0; k < a.n_metrics && k < b.n_metrics; k++)
     CHECK(memcmp(&a.metrics[k].value, &b.metrics[k].value, sizeof(double)) == 0);
 
-  /* Run D ends at 1e-4 s, writing its checkpoint there; E restarts from it
-   * with the end of A: the same bits as A. F goes on to 3e-4 s with
-   * checkpoints: the chain starts again (one at 2e-4 s). */
-  char ckpt_d[4096], ckpt_f[4096];
-  snprintf(ckpt_d, sizeof ckpt_d, "%s/restart_test_d.ckpt.h5", argv[2]);
-  snprintf(ckpt_f, sizeof ckpt_f, "%s/restart_test_f.ckpt.h5", argv[2]);
-  unlink(ckpt_f);
+  /* A's checkpoint at its end holds its final state: a restart there ends at once. */
   {
-    sd_sim dsim, esim, fsim;
-    sd_pipeline pd = p;
-    pd.run.end_time = 1e-4;
-    pd.output.checkpoint_file = ckpt_d;
-    CHECK(sd_sim_init(&dsim, &pd, &l, &d) == 0);
-    sd_run_output *rd = NULL;
-    CHECK(sd_run_output_open(&rd, &dsim, NULL, 0, &d) == 0);
-    CHECK(sd_sim_run(&dsim) == 0);
-    CHECK(sd_run_output_finish(rd, &dsim, 0, &d) == 0);
-    CHECK(access(ckpt_d, R_OK) == 0);
-    sd_pipeline pe = p;
-    pe.output.checkpoint_file = NULL;
-    CHECK(sd_sim_init(&esim, &pe, &l, &d) == 0);
-    CHECK(sd_sim_restart(&esim, ckpt_d, &d) == 0);
-    CHECK(sd_sim_run(&esim) == 0);
-    printf("ended at 1e-4 s and restarted with end 2e-4 s: t = %.9g s after %lld steps (the "
-           "continuous run: %.9g s, %lld steps)\n",
-           esim.t, (long long)esim.step, a.t, (long long)a.step);
-    CHECK(esim.t == a.t && esim.step == a.step);
-    CHECK(same_set(&a.particles.set, &esim.particles.set));
-    CHECK(same_set(&a.pairs.set, &esim.pairs.set));
+    sd_sim e;
+    CHECK(sd_sim_init(&e, &p, &l, &d) == 0);
+    CHECK(sd_sim_restart(&e, ckpt, &d) == 0);
+    CHECK(e.t == a.t);
+    CHECK(sd_sim_run(&e) == 0);
+    CHECK(e.t == a.t && e.step == a.step);
+    CHECK(same_set(&a.particles.set, &e.particles.set));
+    sd_sim_free(&e);
+  }
+
+  /* F goes on from D to 3e-4 s with checkpoints: the chain starts again. */
+  {
+    sd_sim fsim;
     sd_pipeline pf = p;
     pf.run.end_time = 3e-4;
     pf.output.checkpoint_file = ckpt_f;
@@ -143,12 +159,11 @@ int main(int argc, char **argv) {
     CHECK(sd_run_output_finish(rf, &fsim, 0, &d) == 0);
     CHECK(fsim.t == 3e-4);
     CHECK(access(ckpt_f, R_OK) == 0);
-    sd_sim_free(&dsim);
-    sd_sim_free(&esim);
     sd_sim_free(&fsim);
-    unlink(ckpt_d);
-    unlink(ckpt_f);
   }
+  sd_sim_free(&dsim);
+  unlink(ckpt_d);
+  unlink(ckpt_f);
 
   /* A checkpoint from another pipeline (a field missing) is refused with a message. */
   sd_sim c;
