@@ -663,6 +663,12 @@ add_lever_velocity(double (*restrict wi)[CB], double (*restrict wj)[CB], int k, 
   *vz += wx * ny - wy * nx;
 }
 
+/* clang does not vectorise this loop (gcc, the Release compiler, does): its
+ * report that the simd request failed is a remark on speed, not on the code */
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
 static inline __attribute__((always_inline)) void
 contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, double dt_hist) {
   const int n = b->n;
@@ -756,6 +762,10 @@ contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, d
     b->ov[k] = delta / (ri < rj ? ri : rj);
   }
 }
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 static void contact_block_default(contact_block *b, int clamp, int rot, int hist_on,
                                   double dt_hist) {
