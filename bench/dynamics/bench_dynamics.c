@@ -98,7 +98,10 @@ static void throughput(long steps, int only_one) {
         if (rep == 0 && tc == 0)
           printf("(%zu particles: dt = %.4e s)\n", a.n, dt);
         sd_dem_report rep_out;
-        world_step(&w, dt, 0, &rep_out); /* first build outside the timing */
+        /* the first build and as many steps as are timed outside the timing, as
+         * lammps_compare.sh does for LAMMPS */
+        for (long k = 0; k <= steps; k++)
+          world_step(&w, dt, 0, &rep_out);
         double t0 = now(), c0 = cpu_now();
         for (long k = 0; k < steps; k++)
           world_step(&w, dt, 0, &rep_out);

@@ -20,14 +20,17 @@ for shape in "20 40" "40 40"; do
   for rep in 1 2 3; do
     out=$(OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var nx "$1" -var nz "$2" -var steps "$steps" \
           -var dt "$dt" -in "$here/lammps_settle.in" 2>&1)
-    loop=$(printf '%s\n' "$out" | awk '/^Loop time of/ {print $4}')
-    use=$(printf '%s\n' "$out" | awk '/% CPU use with/ {sub("%", "", $1); print $1}')
+    # the timed run is the second (the first warms up); LAMMPS's lattice has a layer more
+    # than nx x nx x nz: its own atom count
+    loop=$(printf '%s\n' "$out" | awk '/^Loop time of/ {l = $4} END {print l}')
+    use=$(printf '%s\n' "$out" | awk '/% CPU use with/ {sub("%", "", $1); u = $1} END {print u}')
+    atoms=$(printf '%s\n' "$out" | awk '/^Loop time of/ {a = $(NF - 1)} END {print a}')
     [ -z "$loop" ] && { printf '%s\n' "$out" | tail -5; exit 1; }
     walls="$walls $loop"
     cpus="$cpus $(awk -v l="$loop" -v u="${use:-100}" 'BEGIN { printf "%.6g", l * u / 100 }')"
   done
-  lmp_wall=$(printf '%s\n' $walls | sort -g | awk -v n="$n" -v s="$steps" 'NR == 2 { printf "%.6e", n * s / $1 }')
-  lmp_cpu=$(printf '%s\n' $cpus | sort -g | awk -v n="$n" -v s="$steps" 'NR == 2 { printf "%.6e", n * s / $1 }')
+  lmp_wall=$(printf '%s\n' $walls | sort -g | awk -v n="$atoms" -v s="$steps" 'NR == 2 { printf "%.6e", n * s / $1 }')
+  lmp_cpu=$(printf '%s\n' $cpus | sort -g | awk -v n="$atoms" -v s="$steps" 'NR == 2 { printf "%.6e", n * s / $1 }')
   our_wall=$(printf '%s\n' "$ours" | awk -v n="$n" '$1 == n && $2 == 1 { print $4 }')
   our_cpu=$(printf '%s\n' "$ours" | awk -v n="$n" '$1 == n && $2 == 1 { print $6 }')
   awk -v n="$n" -v lw="$lmp_wall" -v lc="$lmp_cpu" -v ow="$our_wall" -v oc="$our_cpu" 'BEGIN {
