@@ -128,3 +128,9 @@ settle2=$(metric "$work/s2/m.tsv" dynamics.dem.settle_time)
 awk -v s="$all_steps" -v s1="$s1_steps" -v p="$all_ps" -v p1="$s1_ps" -v cs="$all_cs" -v cs1="$s1_cs" -v c="$s2_cpu" -v n="$n_end" -v f="$frozen_end" -v st="${settle2:-none}" -v t="$t1" -v te="$t_end" 'BEGIN {
   ss = s - s1; ps = p - p1; css = cs - cs1
   printf "  stage 2 (layer, %g-%g ms): %d sub-steps, %.4g particle-steps of %.4g grain-steps (%.1f %% integrated: frozen deep bed; %d of %d frozen at the end; %.1f %% of the integrated in free flight), %.1f CPU-s; settled %s s after the layer\n", 1e3 * t, 1e3 * te, ss, ps, ss * n, 100 * ps / (ss * n), f, n, 100 * css / ps, c, st }'
+# the frozen deep bed over stage 2, from its frames
+/usr/bin/python3 -c '
+import sys, h5py
+fr = h5py.File(sys.argv[1], "r")["frames"]
+print("  frozen grains in the frames of stage 2: " + ", ".join("%d at %.3g ms" % (fr[k]["dynamics.dem.frozen"][()].sum(), 1e3 * fr[k].attrs["time"]) for k in sorted(fr.keys())))
+' "$work/s2/bed_pa12.h5"
