@@ -597,6 +597,20 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
   return wall_e;
 }
 
+/* Pass 1 for row i: what a coasting row needs, or its packed row; a coasting
+ * row found on a wall after all is taken out of free flight (*breaks). */
+static inline double prepare_row(const sd_dem_model *m, sd_dem_arrays *a, size_t i,
+                                 double half_prev, int rot, double *P, double *F, step_stats *st,
+                                 size_t *breaks) {
+  if (a->coast && a->coast[i]) {
+    if (!coast_prepare(m, a, i, half_prev, a->r[i], 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]), st))
+      return 0.0;
+    a->coast[i] = 0;
+    ++*breaks;
+  }
+  return particle_prepare(m, a, i, half_prev, rot, P, F, st);
+}
+
 static inline void stats_merge(step_stats *into, const step_stats *from) {
   if (from->max_ov > into->max_ov)
     into->max_ov = from->max_ov;
@@ -1060,32 +1074,14 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       step_stats local;
       stats_init(&local);
 #pragma omp for schedule(static) reduction(+ : breaks)
-      for (size_t i = 0; i < n; i++) {
-        if (coast && coast[i] &&
-            !coast_prepare(m, a, i, half_prev, a->r[i], 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]),
-                           &local))
-          continue;
-        if (coast && coast[i]) { /* on a wall after all: the full pass */
-          coast[i] = 0;
-          breaks++;
-        }
-        (void)particle_prepare(m, a, i, half_prev, rot, P, F, &local);
-      }
+      for (size_t i = 0; i < n; i++)
+        (void)prepare_row(m, a, i, half_prev, rot, P, F, &local, &breaks);
 #pragma omp critical
       stats_merge(&st, &local);
     }
   } else {
-    for (size_t i = 0; i < n; i++) {
-      if (coast && coast[i] &&
-          !coast_prepare(m, a, i, half_prev, a->r[i], 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]),
-                         &st))
-        continue;
-      if (coast && coast[i]) { /* on a wall after all: the full pass */
-        coast[i] = 0;
-        breaks++;
-      }
-      wall_e += particle_prepare(m, a, i, half_prev, rot, P, F, &st);
-    }
+    for (size_t i = 0; i < n; i++)
+      wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &st, &breaks);
   }
   s->prepared = 0;
 
