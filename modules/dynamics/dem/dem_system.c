@@ -453,6 +453,12 @@ static inline void note_wall_approach(step_stats *st, double delta, double towar
   }
 }
 
+/* Distance from the centre at pos to the wall on side 0 (lo) or 1 (hi) of
+ * axis ax; the closing speed on it is -v[ax] (side 0) or v[ax] (side 1). */
+static inline double wall_gap(const sd_dem_model *m, const double pos[3], int ax, int side) {
+  return side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
+}
+
 /* What particle_prepare notes of a coasting row (its walls' approach, from
  * the same predicted velocity), without the packed row it does not need.
  * Returns 1 if the row touches a wall: the classification's premise failed. */
@@ -466,8 +472,7 @@ static inline int coast_prepare(const sd_dem_model *m, const sd_dem_arrays *a, s
     if (!m->wall[ax])
       continue;
     for (int side = 0; side < 2; side++) {
-      double gap = side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
-      double delta = ri - gap;
+      double delta = ri - wall_gap(m, pos, ax, side);
       if (delta > 0.0)
         touch = 1;
       else
@@ -511,8 +516,7 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
     if (!m->wall[ax])
       continue;
     for (int side = 0; side < 2; side++) {
-      double gap = side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
-      double delta = ri - gap;
+      double delta = ri - wall_gap(m, pos, ax, side);
       double towards = side == 0 ? -v[ax] : v[ax]; /* closing speed on the wall */
       if (!(delta > 0.0)) {
         note_wall_approach(st, delta, towards);
@@ -1255,7 +1259,7 @@ size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin
     double pos[3] = {a->x[i], a->y[i], a->z[i]}, ri = a->r[i];
     for (int ax = 0; ax < 3 && ok; ax++)
       if (m->wall[ax])
-        ok = pos[ax] - m->lo[ax] - ri > lim && m->hi[ax] - pos[ax] - ri > lim;
+        ok = wall_gap(m, pos, ax, 0) - ri > lim && wall_gap(m, pos, ax, 1) - ri > lim;
     coast[i] = (uint8_t)ok;
   }
   /* listed pairs: in contact (or within a margin far above rounding) or near
