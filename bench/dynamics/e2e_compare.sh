@@ -32,7 +32,7 @@ if command -v "$lmp" > /dev/null; then
   mkdir -p "$work/lmp"
   (cd "$work/lmp" && "$slsdem" run "$pipe" --quiet --set run.end_time=1.0e-8 > /dev/null &&
     /usr/bin/python3 "$here/h5_to_lammps.py" bed_pa12.h5 cloud.data 0 2e-3 0 2e-3 0 2e-3 1030 &&
-    OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var data cloud.data -var steps "$lsteps" \
+    OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var data cloud.data -var steps "$lsteps" -var here "$here" \
       -in "$here/lammps_cloud.in" > lmp.txt 2>&1) &
   lmp_pid=$!
 fi

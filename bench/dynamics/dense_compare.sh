@@ -1,0 +1,84 @@
+#!/bin/sh
+# Per-step cost of the two codes on the very same bed: a checkpoint of the thesis
+# bed (pipelines/bed_pa12.yaml) continued by slsdem, and the same grains
+# (positions, radii, velocities, spins; checkpoint_to_lammps.py) continued by
+# LAMMPS GRANULAR (lammps_dense.in), one thread each, run alternately.
+# slsdem: the difference of a run of about STEPS and of about 2 STEPS sub-steps
+# (the start-up, the checkpoint read and the first steps cancel); LAMMPS: the
+# second of two runs of STEPS steps. Prints particle-steps per CPU-second
+# (slsdem counts the grains it integrates: frozen grains are not; also per
+# grain-step of all grains), the medians over REPS and the ratio.
+# A checkpoint of the bed as it rings down (19.9 ms, ~400 CPU-s):
+#   slsdem run pipelines/bed_pa12.yaml --set run.end_time=0.0199 \
+#     --set modules.dynamics.dem.dt_fraction=0.05 \
+#     --set outputs.checkpoint.file=ck.h5 --set outputs.checkpoint.every=0.0199
+# usage: dense_compare.sh SLSDEM CHECKPOINT [STEPS [REPS [DT_FRACTION [LMP]]]]
+#        (needs /usr/bin/python3 with h5py)
+set -eu
+slsdem=${1:?usage: dense_compare.sh path/to/slsdem CHECKPOINT [steps [reps [dt_fraction [lmp]]]]}
+ck=$(cd "$(dirname "${2:?checkpoint}")" && pwd)/$(basename "$2")
+steps=${3:-1000}
+reps=${4:-3}
+frac=${5:-0.05}
+lmp=${6:-lmp}
+here=$(cd "$(dirname "$0")" && pwd)
+pipe=$here/../../pipelines/bed_pa12.yaml
+work=${TMPDIR:-/tmp}/slsdem_dense_$$
+mkdir -p "$work"
+trap 'rm -rf "$work"' EXIT
+metric() { awk -F'\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
+cpu() { awk '/ s cpu$/ { print $(NF - 1) }' "$1"; }
+median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]) }'; }
+t0=$(/usr/bin/python3 -c 'import sys, h5py
+print(repr(float(h5py.File(sys.argv[1], "r").attrs["time"])))' "$ck")
+grains=$(/usr/bin/python3 -c 'import sys, h5py
+print(h5py.File(sys.argv[1], "r")["particles/radius"].shape[1])' "$ck")
+# the sub-steps of slsdem are adaptive: aim at STEPS of LAMMPS's 4e-8 s
+t_a=$(awk -v t="$t0" -v s="$steps" 'BEGIN { printf "%.17g", t + s * 4.0e-8 }')
+t_b=$(awk -v t="$t0" -v s="$steps" 'BEGIN { printf "%.17g", t + 2 * s * 4.0e-8 }')
+ours_run() { # end_time tag
+  (cd "$work" && /usr/bin/time -f "%U %S s cpu" -o "time_$2.txt" "$slsdem" run "$pipe" --quiet \
+    --threads 1 --restart "$ck" --set run.end_time="$1" --set modules.dynamics.dem.dt_fraction="$frac" \
+    --set outputs.file="out_$2.h5" --metrics-tsv "m_$2.tsv" > /dev/null)
+  awk '{ print $1 + $2 }' "$work/time_$2.txt"
+}
+have_lmp=0
+if command -v "$lmp" > /dev/null; then
+  have_lmp=1
+  /usr/bin/python3 "$here/checkpoint_to_lammps.py" "$ck" "$work/bed.data" 0 2e-3 0 2e-3 0 2e-3 1030
+fi
+ours_rates=""
+ours_grain_rates=""
+lmp_rates=""
+rep=1
+while [ "$rep" -le "$reps" ]; do
+  ca=$(ours_run "$t_a" a)
+  cb=$(ours_run "$t_b" b)
+  ds=$(($(metric "$work/m_b.tsv" dynamics.dem.steps) - $(metric "$work/m_a.tsv" dynamics.dem.steps)))
+  dps=$(($(metric "$work/m_b.tsv" dynamics.dem.particle_steps) - $(metric "$work/m_a.tsv" dynamics.dem.particle_steps)))
+  r=$(awk -v p="$dps" -v a="$ca" -v b="$cb" 'BEGIN { printf "%.4g", p / (b - a) }')
+  rg=$(awk -v s="$ds" -v n="$grains" -v a="$ca" -v b="$cb" 'BEGIN { printf "%.4g", s * n / (b - a) }')
+  echo "slsdem  rep $rep: $ds sub-steps, $dps particle-steps in $(awk -v a="$ca" -v b="$cb" 'BEGIN { printf "%.3g", b - a }') CPU-s: $r per CPU-s ($rg per grain-step)"
+  ours_rates="$ours_rates $r"
+  ours_grain_rates="$ours_grain_rates $rg"
+  if [ "$have_lmp" = 1 ]; then
+    out=$(cd "$work" && OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var data bed.data \
+      -var steps "$steps" -var here "$here" -in "$here/lammps_dense.in" 2>&1)
+    loop=$(printf '%s\n' "$out" | awk '/^Loop time of/ { l = $4 } END { print l }')
+    atoms=$(printf '%s\n' "$out" | awk '/^Loop time of/ { a = $(NF - 1) } END { print a }')
+    use=$(printf '%s\n' "$out" | awk '/% CPU use/ { u = $1 } END { print u }')
+    [ -z "$loop" ] && { printf '%s\n' "$out" | tail -5; exit 1; }
+    lr=$(awk -v l="$loop" -v u="${use:-100}" -v s="$steps" -v n="$atoms" 'BEGIN { printf "%.4g", s * n / (l * u / 100) }')
+    echo "LAMMPS  rep $rep: $steps steps of $atoms atoms in $loop s at ${use:-100} % CPU: $lr per CPU-s"
+    lmp_rates="$lmp_rates $lr"
+  fi
+  rep=$((rep + 1))
+done
+om=$(echo "$ours_rates" | median)
+ogm=$(echo "$ours_grain_rates" | median)
+echo "slsdem median: $om particle-steps per CPU-s ($ogm per grain-step of all $grains grains), bed at t = $t0 s"
+if [ "$have_lmp" = 1 ]; then
+  lm=$(echo "$lmp_rates" | median)
+  echo "LAMMPS median: $lm particle-steps per CPU-s"
+  echo "ratio slsdem / LAMMPS: $(awk -v a="$om" -v b="$lm" 'BEGIN { printf "%.2f", a / b }') (integrated grains), $(awk -v a="$ogm" -v b="$lm" 'BEGIN { printf "%.2f", a / b }') (all grains)"
+fi
