@@ -33,6 +33,7 @@ typedef struct dem_module {
   slsdem_index rmin_n;
   double settle_energy, settle_force_ratio;
   double freeze_depth, freeze_speed; /* depth in diameters, 0: off */
+  double freeze_force;               /* and net force / weight below this to freeze */
   int64_t freeze_interval;
   double blade_start; /* m */
   /* state (checkpointed) */
@@ -45,6 +46,7 @@ typedef struct dem_module {
   int64_t steps_since_freeze;
   int64_t quiet_checks;  /* consecutive macro steps that met the settle test */
   int rows_changed;      /* this module changed rows after its last step */
+  int frozen_cleared;    /* freezing off: the frozen field was zeroed (a restart may bring 1s) */
   double particle_steps; /* sum over steps of the particles integrated (not frozen) */
   int64_t *rows;         /* scratch for removals */
   size_t rows_cap;
@@ -109,6 +111,8 @@ static const slsdem_param_spec dem_params[] = {
      "not integrated (0: off)"},
     {"freeze_speed", SLSDEM_PARAM_REAL, "1.0e-3", 0, 1e6, SLSDEM_PARAM_RANGED, NULL, "m/s",
      "speed below which a deep particle is frozen"},
+    {"freeze_force", SLSDEM_PARAM_REAL, "1.0", 0, 1e6, SLSDEM_PARAM_RANGED, NULL, "1",
+     "and touching a grain or a wall with a net force below this fraction of its weight"},
     {"blade", SLSDEM_PARAM_BOOL, "false", 0, 0, 0, NULL, NULL,
      "recoater blade: a thin rigid vertical plate (normal x) that sweeps along +x after each "
      "wake (layer.deposit), pushing the grains it meets"},
@@ -209,6 +213,7 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->settle_force_ratio = host->param_real(ctx, "settle_force_ratio");
   m->freeze_depth = host->param_real(ctx, "freeze_depth");
   m->freeze_speed = host->param_real(ctx, "freeze_speed");
+  m->freeze_force = host->param_real(ctx, "freeze_force");
   m->freeze_interval = host->param_int(ctx, "freeze_interval");
   m->coast = host->param_bool(ctx, "coast") && SLSDEM_HOST_HAS(host, neighbour_builds);
   m->coast_builds = -1;
@@ -432,6 +437,15 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   }
   if (a.n == 0)
     return SLSDEM_OK;
+  if (!a.frozen && !m->frozen_cleared) {
+    /* a checkpoint of a run with freezing on holds its flags: nothing is
+     * frozen now, and the output must not say otherwise */
+    int32_t *flags = host->field_int32(ctx, "dynamics.dem.frozen", 0);
+    if (flags)
+      memset(flags, 0, a.n * sizeof *flags);
+    m->frozen_now = 0;
+    m->frozen_cleared = 1;
+  }
   if (m->model.blade)
     m->model.blade_x = m->blade_start + m->model.blade_v * (step->t - m->wake_time);
   /* within a macro step no other module runs between two sub-steps: the
@@ -489,7 +503,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     for (size_t i = 0; i < a.n; i++)
       dmin = fmin(dmin, 2.0 * a.r[i]);
     m->frozen_now = (int64_t)sd_dem_update_frozen(&m->model, &a, m->freeze_depth * dmin, 2.0 * dmin,
-                                                  m->freeze_speed);
+                                                  m->freeze_speed, m->freeze_force);
     m->rows_changed = 1;
     m->steps_since_freeze = 0;
   }

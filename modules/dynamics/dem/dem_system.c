@@ -877,12 +877,15 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
                         pair_sink *sink, step_stats *st) {
   const int hist_on = a->hx != NULL;
   const uint8_t *coast = a->coast;
+  const int32_t *frozen = a->frozen;
   pair_memo memo;
   memo_init(&memo);
   b->n = 0;
   for (size_t q = q0; q < q1; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-    if (coast && (coast[i] | coast[j])) { /* apart and not closing: nothing to add */
+    /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
+     * and the rows are not read (the flags are in small arrays) */
+    if ((coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j])) {
       if (!sink->F) {
         for (int c = 0; c < 9; c++)
           sink->pf[9 * q + c] = 0.0;
@@ -895,16 +898,13 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
     double sep[3], d2 = row_separation(m, pi, pj, sep);
     double dx = sep[0], dy = sep[1], dz = sep[2];
     double ri = pi[3], rj = pj[3], rs = ri + rj;
-    int frozen = pi[6] != 0.0 && pj[6] != 0.0;
-    if (frozen || d2 >= rs * rs || d2 == 0.0) {
+    if (d2 >= rs * rs || d2 == 0.0) {
       if (!sink->F) {
         for (int c = 0; c < 9; c++)
           sink->pf[9 * q + c] = 0.0;
         if (sink->pe)
           sink->pe[q] = 0.0;
       }
-      if (frozen)
-        continue;
       if (hist_on && d2 >= rs * rs)
         a->hx[q] = a->hy[q] = a->hz[q] = 0.0; /* contact lost: spring released */
       if (d2 > 0.0)
@@ -1414,8 +1414,35 @@ double sd_dem_overlap_speed(const sd_dem_model *m, const sd_dem_arrays *a, doubl
   return sd_dem_overlap_speed_for(m, rmin, overlap_rel);
 }
 
+/* Rows that touch another row of the pair list or a wall (within a margin far
+ * above rounding, so that grains stacked at exactly a diameter count). */
+static uint8_t *touching_rows(const sd_dem_model *m, const sd_dem_arrays *a) {
+  uint8_t *touch = calloc(a->n ? a->n : 1, 1);
+  if (!touch)
+    return NULL;
+  const double margin = 1.0 + 1e-9;
+  for (size_t q = 0; q < a->n_pairs; q++) {
+    size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    double d[3] = {a->x[j] - a->x[i], a->y[j] - a->y[i], a->z[j] - a->z[i]};
+    for (int c = 0; c < 3; c++)
+      d[c] = slsdem_min_image(d[c], m->length[c], m->periodic[c]);
+    double rs = a->r[i] + a->r[j];
+    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= rs * rs * margin)
+      touch[i] = touch[j] = 1;
+  }
+  for (size_t i = 0; i < a->n; i++) {
+    double pos[3] = {a->x[i], a->y[i], a->z[i]};
+    for (int ax = 0; ax < 3; ax++)
+      if (m->wall[ax])
+        for (int side = 0; side < 2; side++)
+          if (wall_gap(m, pos, ax, side) <= a->r[i] * margin)
+            touch[i] = 1;
+  }
+  return touch;
+}
+
 size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double depth, double column,
-                            double speed) {
+                            double speed, double force_ratio) {
   if (!a->frozen || a->n == 0)
     return 0;
   /* column grid over x, y */
@@ -1439,8 +1466,11 @@ size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double dept
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
   int64_t *cell = malloc(a->n * sizeof *cell);
-  if (!cell) {
+  uint8_t *touch = touching_rows(m, a);
+  if (!cell || !touch) {
     free(top);
+    free(cell);
+    free(touch);
     return 0;
   }
   for (size_t i = 0; i < a->n; i++) {
@@ -1451,13 +1481,13 @@ size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double dept
       c[ax] = s < 0.0 ? 0 : (s >= (double)nc[ax] ? nc[ax] - 1 : (int64_t)s);
     }
     cell[i] = c[1] * nc[0] + c[0];
-    /* the surface of the resting bed: grains still falling or bouncing (fast,
-     * or carried by no contact) do not count, else the bottom of a falling
-     * column would look deep */
-    double v2 = a->vx[i] * a->vx[i] + a->vy[i] * a->vy[i] + a->vz[i] * a->vz[i];
-    double f2 = a->fx[i] * a->fx[i] + a->fy[i] * a->fy[i] + a->fz[i] * a->fz[i];
-    double wt = 0.1 * sd_dem_mass(m, a->r[i], a->mat[i]) * g_norm;
-    if (a->frozen[i] || (v2 < speed * speed && (g_norm == 0.0 || f2 < wt * wt)))
+    /* the surface of the bed: grains that touch something (the bed, however
+     * much a landing layer shakes it); grains in free flight do not count,
+     * else the bottom of a falling column would look deep. Taking resting
+     * grains only (slow, small net force) let the surface drop to the frozen
+     * ones whenever a layer landing on the bed shook its top, and thawed the
+     * deep bed. */
+    if (a->frozen[i] || touch[i])
       top[cell[i]] = fmax(top[cell[i]], a->z[i] + a->r[i]);
   }
   size_t frozen = 0;
@@ -1477,11 +1507,12 @@ size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double dept
       }
     double v2 = a->vx[i] * a->vx[i] + a->vy[i] * a->vy[i] + a->vz[i] * a->vz[i];
     int deep = a->z[i] + a->r[i] < surface - depth;
-    /* supported: the net force is small against the weight (a grain at rest
-     * in the air at the start of a fall is slow, deep, but not supported) */
+    /* supported: it touches something and its net force is below a fraction
+     * of its weight (a grain at rest in the air at the start of a fall is
+     * slow and deep, but touches nothing and feels its whole weight) */
     double f2 = a->fx[i] * a->fx[i] + a->fy[i] * a->fy[i] + a->fz[i] * a->fz[i];
-    double w = 0.1 * sd_dem_mass(m, a->r[i], a->mat[i]) * g_norm;
-    int supported = g_norm == 0.0 || f2 < w * w;
+    double w = force_ratio * sd_dem_mass(m, a->r[i], a->mat[i]) * g_norm;
+    int supported = touch[i] && (g_norm == 0.0 || f2 < w * w);
     if (a->frozen[i])
       a->frozen[i] = deep; /* thaw when the surface comes near */
     else
@@ -1490,6 +1521,7 @@ size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double dept
   }
   free(cell);
   free(top);
+  free(touch);
   return frozen;
 }
 

@@ -87,7 +87,7 @@ typedef struct sd_dem_scratch {
   double *pf; /* per pair, threaded runs: force on i (3), torque on i (3), torque on j (3) */
   double *pe; /* per pair elastic energy (threaded runs that ask for energies) */
   double *vp; /* per particle packed row: position, radius, mass, material, frozen,
-                 predicted velocity and spin, half-step velocity and spin (24) */
+                 predicted velocity and spin (SD_DEM_ROW_DOUBLES) */
   double *fk; /* per particle force and torque accumulators (8) */
   size_t cap_pairs, cap_particles, cap_pe, cap_fk;
   /* rows prepared for the next step (see sd_dem_arrays.continues) */
@@ -158,15 +158,18 @@ double sd_dem_overlap_speed_for(const sd_dem_model *m, const double *rmin, doubl
 double sd_dem_max_overlap(const sd_dem_model *m, const sd_dem_arrays *a);
 double sd_dem_overlap_speed(const sd_dem_model *m, const sd_dem_arrays *a, double overlap_rel);
 
-/* Freezes particles deeper than depth below the local surface (highest
- * particle top in a column of width column, and its neighbour columns) that
- * move slower than speed and are supported (net force of the last step below
- * a tenth of their weight), and thaws frozen ones that are no longer deep.
- * Frozen rows keep zero velocity and are skipped by the integrator; pairs of
- * two frozen rows are skipped by the force loop. Call it after a step (the
- * forces must be those of the present positions). Returns the frozen count. */
+/* Freezes particles deeper than depth below the local surface (highest top,
+ * in a column of width column and its neighbour columns, of the particles
+ * that touch another one or a wall, or are frozen) that move slower than
+ * speed and are supported (they touch another particle or a wall, and their
+ * net force of the last step is below force_ratio times their weight), and
+ * thaws frozen ones that are no longer deep. Frozen rows
+ * keep zero velocity and are skipped by the integrator; pairs of two frozen
+ * rows are skipped by the force loop. Call it after a step (the forces must be
+ * those of the present positions). Returns the frozen count (0 also when out
+ * of memory: nothing changes then). */
 size_t sd_dem_update_frozen(const sd_dem_model *m, sd_dem_arrays *a, double depth, double column,
-                            double speed);
+                            double speed, double force_ratio);
 
 /* Free flight. Marks in coast[] (a->n entries) the rows that cannot touch
  * anything while the marks hold: until the pair list is next rebuilt (no row

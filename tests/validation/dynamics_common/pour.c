@@ -121,7 +121,7 @@ int pour_and_settle(const pour_setup *s, pour_result *out) {
     steps++;
     if (s->freeze_depth > 0.0 && steps % 1000 == 0) { /* after a step: forces are current */
       world_arrays(&w, &a);
-      frozen = sd_dem_update_frozen(&w.model, &a, s->freeze_depth * d, 2 * d, 1e-3);
+      frozen = sd_dem_update_frozen(&w.model, &a, s->freeze_depth * d, 2 * d, 1e-3, 1.0);
     }
     /* static: kinetic energy per particle below settle_energy m g d and the
      * capped mean force ratio below settle_force */

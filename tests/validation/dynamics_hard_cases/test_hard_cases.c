@@ -210,7 +210,8 @@ static void leaving(void) {
 }
 
 /* Freezing of the deep bed: deep, slow and supported grains freeze; a grain
- * at rest in the air (net force = weight) does not; frozen grains do not move. */
+ * at rest in the air (net force = weight) does not; frozen grains do not move;
+ * shaking the top of the bed does not thaw them. */
 static void freezing(void) {
   const double r = 25e-6, d = 2 * r;
   double lo[3] = {0, 0, 0}, hi[3] = {8 * d, 8 * d, 40 * d};
@@ -224,15 +225,17 @@ static void freezing(void) {
         world_add(&w, (i + 0.5) * d, (j + 0.5) * d, r + k * d, r, 0);
   /* a grain in the air above the other half of the box, far below the top */
   size_t air = world_add(&w, 4 * d, 6 * d, 2 * d, r, 0);
-  world_add(&w, 4 * d, 6 * d, 30 * d, r, 0); /* raises that column's surface */
+  world_add(&w, 4 * d, 6 * d, 30 * d, r, 0); /* in the air too: touches nothing */
   sd_dem_arrays a;
+  sd_dem_report rep;
+  CHECK(world_step(&w, 1e-9, 0, &rep) == 0); /* builds the pair list */
   world_arrays(&w, &a);
   double m = sd_dem_mass(&w.model, r, 0);
   for (size_t i = 0; i < a.n; i++)
     a.fz[i] = 0.0; /* the lattice: balanced */
   a.fz[air] = -m * 9.81;
   a.fz[air + 1] = -m * 9.81;
-  size_t frozen = sd_dem_update_frozen(&w.model, &a, 4 * d, 2 * d, 1e-3);
+  size_t frozen = sd_dem_update_frozen(&w.model, &a, 4 * d, 2 * d, 1e-3, 1.0);
   size_t expect = 0, wrong = 0;
   for (size_t i = 0; i < air; i++) {
     int deep = a.z[i] + r < 16 * d - 4 * d - 1e-12;
@@ -252,11 +255,22 @@ static void freezing(void) {
   while (!a.frozen[q])
     q++;
   double z0 = a.z[q];
-  sd_dem_report rep;
   CHECK(world_step(&w, 1e-9, 0, &rep) == 0);
   world_arrays(&w, &a);
   CHECK(a.z[q] == z0 && a.vz[q] == 0.0);
   CHECK(rep.n_moving == a.n - frozen);
+  /* a layer lands: the top four lattice layers move fast and feel their
+   * weight and more; they still touch the bed, so its surface stays where it
+   * is and the deep bed stays frozen (a surface taken from resting grains only
+   * dropped to the frozen ones and thawed the top four frozen layers) */
+  for (size_t i = 0; i < air; i++)
+    if (a.z[i] > 12 * d) {
+      a.vz[i] = -0.05;
+      a.fz[i] = -2.0 * m * 9.81;
+    }
+  size_t still = sd_dem_update_frozen(&w.model, &a, 4 * d, 2 * d, 1e-3, 1.0);
+  printf("freezing: %zu of %zu stay frozen while the top of the bed is shaken\n", still, frozen);
+  CHECK(still == frozen);
   world_free(&w);
 }
 
