@@ -13,7 +13,9 @@
 #     --set modules.dynamics.dem.dt_fraction=0.05 \
 #     --set outputs.checkpoint.file=ck.h5 --set outputs.checkpoint.every=0.0199
 # usage: dense_compare.sh SLSDEM CHECKPOINT [STEPS [REPS [DT_FRACTION [LMP]]]]
-#        (needs /usr/bin/python3 with h5py)
+#        (needs /usr/bin/python3 with h5py; LMP "none": slsdem only; DENSE_SET: more
+#        --set options for slsdem, e.g. "modules.dynamics.dem.freeze_interval=1000000000"
+#        keeps the frozen set of the checkpoint)
 set -eu
 slsdem=${1:?usage: dense_compare.sh path/to/slsdem CHECKPOINT [steps [reps [dt_fraction [lmp]]]]}
 ck=$(cd "$(dirname "${2:?checkpoint}")" && pwd)/$(basename "$2")
@@ -36,10 +38,15 @@ print(h5py.File(sys.argv[1], "r")["particles/radius"].shape[1])' "$ck")
 # the sub-steps of slsdem are adaptive: aim at STEPS of LAMMPS's 4e-8 s
 t_a=$(awk -v t="$t0" -v s="$steps" 'BEGIN { printf "%.17g", t + s * 4.0e-8 }')
 t_b=$(awk -v t="$t0" -v s="$steps" 'BEGIN { printf "%.17g", t + 2 * s * 4.0e-8 }')
+extra=""
+for kv in ${DENSE_SET:-}; do
+  extra="$extra --set $kv"
+done
 ours_run() { # end_time tag
+  # shellcheck disable=SC2086 # extra: one word per option
   (cd "$work" && /usr/bin/time -f "%U %S s cpu" -o "time_$2.txt" "$slsdem" run "$pipe" --quiet \
     --threads 1 --restart "$ck" --set run.end_time="$1" --set modules.dynamics.dem.dt_fraction="$frac" \
-    --set outputs.file="out_$2.h5" --metrics-tsv "m_$2.tsv" > /dev/null)
+    $extra --set outputs.file="out_$2.h5" --metrics-tsv "m_$2.tsv" > /dev/null)
   awk '{ print $1 + $2 }' "$work/time_$2.txt"
 }
 have_lmp=0
@@ -54,6 +61,10 @@ rep=1
 while [ "$rep" -le "$reps" ]; do
   ca=$(ours_run "$t_a" a)
   cb=$(ours_run "$t_b" b)
+  if [ "$(metric "$work/m_a.tsv" dynamics.dem.particles)" != "$(metric "$work/m_b.tsv" dynamics.dem.particles)" ]; then
+    echo "dense_compare.sh: the grains changed between $t_a and $t_b s (a layer was inserted): use fewer steps" >&2
+    exit 1
+  fi
   ds=$(($(metric "$work/m_b.tsv" dynamics.dem.steps) - $(metric "$work/m_a.tsv" dynamics.dem.steps)))
   dps=$(($(metric "$work/m_b.tsv" dynamics.dem.particle_steps) - $(metric "$work/m_a.tsv" dynamics.dem.particle_steps)))
   r=$(awk -v p="$dps" -v a="$ca" -v b="$cb" 'BEGIN { printf "%.4g", p / (b - a) }')
