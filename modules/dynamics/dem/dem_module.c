@@ -46,7 +46,6 @@ typedef struct dem_module {
   int64_t steps_since_freeze;
   int64_t quiet_checks;  /* consecutive macro steps that met the settle test */
   int rows_changed;      /* this module changed rows after its last step */
-  int frozen_cleared;    /* freezing off: the frozen field was zeroed (a restart may bring 1s) */
   double particle_steps; /* sum over steps of the particles integrated (not frozen) */
   int64_t *rows;         /* scratch for removals */
   size_t rows_cap;
@@ -437,15 +436,6 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   }
   if (a.n == 0)
     return SLSDEM_OK;
-  if (!a.frozen && !m->frozen_cleared) {
-    /* a checkpoint of a run with freezing on holds its flags: nothing is
-     * frozen now, and the output must not say otherwise */
-    int32_t *flags = host->field_int32(ctx, "dynamics.dem.frozen", 0);
-    if (flags)
-      memset(flags, 0, a.n * sizeof *flags);
-    m->frozen_now = 0;
-    m->frozen_cleared = 1;
-  }
   if (m->model.blade)
     m->model.blade_x = m->blade_start + m->model.blade_v * (step->t - m->wake_time);
   /* within a macro step no other module runs between two sub-steps: the
@@ -623,6 +613,15 @@ static int dem_load(void *self, const slsdem_host *host) {
   m->particle_steps = s.particle_steps;
   m->last = s.last;
   m->last_dt = s.last_dt;
+  if (!(m->freeze_depth > 0.0)) {
+    /* a checkpoint of a run with freezing on holds its flags: with freezing
+     * off nothing is frozen, and neither the output nor the metric may say
+     * otherwise */
+    int32_t *flags = host->field_int32(host->ctx, "dynamics.dem.frozen", 0);
+    if (flags)
+      memset(flags, 0, (size_t)host->particle_count(host->ctx) * sizeof *flags);
+    m->frozen_now = 0;
+  }
   m->coasting_steps = s.coasting_steps;
   return 0;
 }
