@@ -263,6 +263,16 @@ static inline double row_separation(const sd_dem_model *m, const double *pi, con
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
+/* Minimum-image vector from row i to row j in the particle fields; returns
+ * its squared length (the passes outside the step, which have no packed rows). */
+static inline double field_separation(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
+                                      size_t j, double d[3]) {
+  d[0] = slsdem_min_image(a->x[j] - a->x[i], m->length[0], m->periodic[0]);
+  d[1] = slsdem_min_image(a->y[j] - a->y[i], m->length[1], m->periodic[1]);
+  d[2] = slsdem_min_image(a->z[j] - a->z[i], m->length[2], m->periodic[2]);
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
 /* The constants of the pair of packed rows pi, pj, recomputed only when its
  * radii or materials differ from the last pair's. */
 static inline const contact_consts *memo_consts(const sd_dem_model *m, pair_memo *memo,
@@ -1272,10 +1282,8 @@ size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin
     link[q] = 0;
     if (!(coast[i] | coast[j]))
       continue;
-    double d[3] = {a->x[j] - a->x[i], a->y[j] - a->y[i], a->z[j] - a->z[i]};
-    for (int c = 0; c < 3; c++)
-      d[c] = slsdem_min_image(d[c], m->length[c], m->periodic[c]);
-    double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rs = a->r[i] + a->r[j];
+    double d[3];
+    double d2 = field_separation(m, a, i, j, d), rs = a->r[i] + a->r[j];
     if (d2 > (rs + 2.0 * lim) * (rs + 2.0 * lim))
       continue;
     double closing =
@@ -1370,10 +1378,8 @@ double sd_dem_max_overlap(const sd_dem_model *m, const sd_dem_arrays *a) {
   double worst = 0.0;
   for (size_t q = 0; q < a->n_pairs; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-    double dx = slsdem_min_image(a->x[j] - a->x[i], m->length[0], m->periodic[0]);
-    double dy = slsdem_min_image(a->y[j] - a->y[i], m->length[1], m->periodic[1]);
-    double dz = slsdem_min_image(a->z[j] - a->z[i], m->length[2], m->periodic[2]);
-    double d = sqrt(dx * dx + dy * dy + dz * dz), rs = a->r[i] + a->r[j];
+    double sep[3];
+    double d = sqrt(field_separation(m, a, i, j, sep)), rs = a->r[i] + a->r[j];
     if (d < rs)
       worst = fmax(worst, (rs - d) / fmin(a->r[i], a->r[j]));
   }
@@ -1423,11 +1429,8 @@ static uint8_t *touching_rows(const sd_dem_model *m, const sd_dem_arrays *a) {
   const double margin = 1.0 + 1e-9;
   for (size_t q = 0; q < a->n_pairs; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-    double d[3] = {a->x[j] - a->x[i], a->y[j] - a->y[i], a->z[j] - a->z[i]};
-    for (int c = 0; c < 3; c++)
-      d[c] = slsdem_min_image(d[c], m->length[c], m->periodic[c]);
-    double rs = a->r[i] + a->r[j];
-    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= rs * rs * margin)
+    double d[3], rs = a->r[i] + a->r[j];
+    if (field_separation(m, a, i, j, d) <= rs * rs * margin)
       touch[i] = touch[j] = 1;
   }
   for (size_t i = 0; i < a->n; i++) {
