@@ -78,6 +78,7 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(s->pe);
   free(s->vp);
   free(s->fk);
+  free(s->chunks);
   memset(s, 0, sizeof *s);
 }
 
@@ -637,21 +638,47 @@ static inline void stats_merge(step_stats *into, const step_stats *from) {
   into->contacts += from->contacts;
 }
 
-static inline void add_pair(double *F, size_t i, size_t j, const double o[9], int rot) {
-  double *fi = F + FK * i, *fj = F + FK * j;
+/* A pair's result o (force on i, torque on i, torque on j) added into the
+ * accumulators of i, and of j. */
+static inline void add_on_i(double *F, size_t i, const double o[9], int rot) {
+  double *fi = F + FK * i;
   fi[0] += o[0];
   fi[1] += o[1];
   fi[2] += o[2];
-  fj[0] -= o[0];
-  fj[1] -= o[1];
-  fj[2] -= o[2];
   if (rot) {
     fi[3] += o[3];
     fi[4] += o[4];
     fi[5] += o[5];
+  }
+}
+
+static inline void add_on_j(double *F, size_t j, const double o[9], int rot) {
+  double *fj = F + FK * j;
+  fj[0] -= o[0];
+  fj[1] -= o[1];
+  fj[2] -= o[2];
+  if (rot) {
     fj[3] += o[6];
     fj[4] += o[7];
     fj[5] += o[8];
+  }
+}
+
+static inline void add_pair(double *F, size_t i, size_t j, const double o[9], int rot) {
+  add_on_i(F, i, o, rot);
+  add_on_j(F, j, o, rot);
+}
+
+/* The pair slots pf (9 per pair) of pairs [0, np) added into the accumulators
+ * of rows [r0, r1) only, in list order: what add_pair does to those rows. */
+static void add_pairs_to_rows(double *F, const slsdem_pair *pairs, const double *pf, size_t np,
+                              size_t r0, size_t r1, int rot) {
+  for (size_t q = 0; q < np; q++) {
+    size_t i = (size_t)pairs[q].i, j = (size_t)pairs[q].j;
+    if (i >= r0 && i < r1)
+      add_on_i(F, i, pf + 9 * q, rot);
+    if (j >= r0 && j < r1)
+      add_on_j(F, j, pf + 9 * q, rot);
   }
 }
 
@@ -1045,6 +1072,97 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
   return acc;
 }
 
+/* What pass 3 adds up over a chunk of rows: the report's sums, and the
+ * statistics of the next step's rows it prepares. */
+enum { ROW_CHUNK = 4096 }; /* rows per chunk of the finishing pass's sums */
+
+typedef struct chunk_sums chunk_sums;
+struct chunk_sums {
+  pass_sums sum;
+  step_stats pre;
+  double pre_wall_e;
+  size_t pre_breaks, moving, coasting;
+};
+
+static void chunk_sums_init(chunk_sums *c) {
+  memset(c, 0, sizeof *c);
+  stats_init(&c->pre);
+}
+
+/* into += from, in the order the chunks are added */
+static void chunk_sums_add(chunk_sums *into, const chunk_sums *from) {
+  into->sum.ke += from->sum.ke;
+  into->sum.vmax2 = from->sum.vmax2 > into->sum.vmax2 ? from->sum.vmax2 : into->sum.vmax2;
+  into->sum.drift2 = from->sum.drift2 > into->sum.drift2 ? from->sum.drift2 : into->sum.drift2;
+  into->sum.gpe += from->sum.gpe;
+  into->sum.fratio += from->sum.fratio;
+  into->sum.bad |= from->sum.bad;
+  stats_merge(&into->pre, &from->pre);
+  into->pre_wall_e += from->pre_wall_e;
+  into->pre_breaks += from->pre_breaks;
+  into->moving += from->moving;
+  into->coasting += from->coasting;
+}
+
+/* The step's constants for pass 3. */
+typedef struct finish_ctx {
+  const sd_dem_model *m;
+  sd_dem_arrays *a;
+  double *P, *F;
+  double half_prev, h, dt;
+  int rot, energies;
+  double g_norm;
+} finish_ctx;
+
+/* Pass 3 over rows [r0, r1): completes v_n from the new forces, takes the
+ * energies, kicks and drifts, and prepares the next step's rows (their
+ * half_prev is this step's dt / 2). Touches only these rows. */
+static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *out) {
+  const sd_dem_model *m = fc->m;
+  sd_dem_arrays *a = fc->a;
+  double *P = fc->P, *F = fc->F;
+  const double half_prev = fc->half_prev, h = fc->h, dt = fc->dt, g_norm = fc->g_norm;
+  const int rot = fc->rot, energies = fc->energies;
+  uint8_t *coast = a->coast;
+  chunk_sums_init(out);
+  pass_sums *sum = &out->sum;
+  for (size_t i = r0; i < r1; i++) {
+    if (coast && coast[i]) {
+      /* free flight: the force is m g and nothing else, computed as the full
+       * pass would, so the bits are the same; no packed row, no pairs */
+      double ri = a->r[i], mi = sd_dem_mass(m, ri, a->mat[i]);
+      const double pk[5] = {a->x[i], a->y[i], a->z[i], ri, mi};
+      const double fk[6] = {
+          mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2], 0.0, 0.0, 0.0};
+      sums_add(sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
+      out->moving++;
+      out->coasting++;
+      if (coast_prepare(m, a, i, h, ri, 1.0 / mi, &out->pre)) {
+        coast[i] = 0; /* on a wall after all: the next step takes it in full */
+        out->pre_breaks++;
+        out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+      }
+      continue;
+    }
+    const double *pk = P + PK * i, *fk = F + FK * i;
+    if (pk[6] != 0.0) {
+      store_force(a, i, fk, rot);
+      a->vx[i] = a->vy[i] = a->vz[i] = 0.0;
+      if (rot)
+        a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
+      if (energies)
+        sum->gpe -= pk[4] * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+      continue;
+    }
+    out->moving++;
+    sums_add(sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
+    /* the next step's rows, while this particle is in cache; overwrites pk
+     * and fk, read above */
+    out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+  }
+}
+
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
                 sd_dem_report *rep) {
   size_t n = a->n, np = a->n_pairs;
@@ -1065,7 +1183,6 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   const double half_prev = s->primed ? 0.5 * s->dt_prev : 0.0;
   const double dt_hist = s->primed ? s->dt_prev : 0.0;
   double *P = s->vp, *F = s->fk;
-  uint8_t *coast = a->coast;
   size_t breaks = 0; /* coasting rows found on a wall */
   step_stats st;
   stats_init(&st);
@@ -1141,11 +1258,20 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
 #pragma omp critical
       stats_merge(&st, &local);
     }
-    for (size_t q = 0; q < np; q++) {
-      add_pair(F, (size_t)a->pairs[q].i, (size_t)a->pairs[q].j, pf + 9 * q, rot);
-      if (pe)
-        pair_e += pe[q];
+    /* each thread sums into its own rows, visiting the pairs in list order:
+     * every row gets its terms in the order of the one-thread loop */
+#pragma omp parallel num_threads(nthreads)
+    {
+#ifdef _OPENMP
+      size_t nt = (size_t)omp_get_num_threads(), id = (size_t)omp_get_thread_num();
+#else
+      size_t nt = 1, id = 0;
+#endif
+      add_pairs_to_rows(F, a->pairs, pf, np, n * id / nt, n * (id + 1) / nt, rot);
     }
+    if (pe)
+      for (size_t q = 0; q < np; q++)
+        pair_e += pe[q];
   } else if (blocked) {
     contact_block b;
     pair_sink sink = {F, NULL, NULL, 0.0};
@@ -1168,69 +1294,42 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     }
   }
 
-  /* 3. finish v_n, take energies, then kick and drift (serial: the sums of the
-   * report do not depend on the thread count) */
+  /* 3. finish v_n, take energies, then kick and drift, and prepare the next
+   * step's rows while each particle is in cache; in chunks of rows whose sums
+   * are added in chunk order, so the report does not depend on the thread
+   * count (each row's own arithmetic never did) */
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
-  size_t moving = 0;
-  const double h = 0.5 * dt;
-  /* one thread: prepare the next step's rows in this pass (threads: pass 1
-   * runs in parallel instead) */
-  const int prepare_next = !par_particles;
-  step_stats pre;
-  stats_init(&pre);
-  double pre_wall_e = 0.0;
-  size_t pre_breaks = 0;
-  size_t coasting = 0;
-  pass_sums sum = {0.0, 0.0, 0.0, 0.0, 0.0, 0};
-  for (size_t i = 0; i < n; i++) {
-    if (coast && coast[i]) {
-      /* free flight: the force is m g and nothing else, computed as the full
-       * pass would, so the bits are the same; no packed row, no pairs */
-      double ri = a->r[i], mi = sd_dem_mass(m, ri, a->mat[i]);
-      const double pk[5] = {a->x[i], a->y[i], a->z[i], ri, mi};
-      const double fk[6] = {
-          mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2], 0.0, 0.0, 0.0};
-      sums_add(&sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
-      moving++;
-      coasting++;
-      if (prepare_next && coast_prepare(m, a, i, h, ri, 1.0 / mi, &pre)) {
-        coast[i] = 0; /* on a wall after all: the next step takes it in full */
-        pre_breaks++;
-        pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
-      }
-      continue;
-    }
-    const double *pk = P + PK * i, *fk = F + FK * i;
-    if (pk[6] != 0.0) {
-      store_force(a, i, fk, rot);
-      a->vx[i] = a->vy[i] = a->vz[i] = 0.0;
-      if (rot)
-        a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
-      if (energies)
-        sum.gpe -= pk[4] * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
-      if (prepare_next)
-        pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
-      continue;
-    }
-    moving++;
-    sums_add(&sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
-    /* the next step's rows, while this particle is in cache (its half_prev
-     * is this step's dt / 2); overwrites pk and fk, read above */
-    if (prepare_next)
-      pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &pre);
+  const size_t n_chunks = (n + ROW_CHUNK - 1) / ROW_CHUNK;
+  if (s->cap_chunks < n_chunks) {
+    chunk_sums *c = realloc(s->chunks, n_chunks * sizeof *c);
+    if (!c)
+      return SLSDEM_ERR_NOMEM;
+    s->chunks = c;
+    s->cap_chunks = n_chunks;
   }
-  if (prepare_next) {
-    s->prepared = 1;
-    s->prepared_n = n;
-    s->pre_max_ov = pre.max_ov;
-    s->pre_v_eq2 = pre.v_eq2;
-    s->pre_approach_v = pre.approach_v;
-    s->pre_approach_t = pre.approach_t;
-    s->pre_contacts = pre.contacts;
-    s->pre_wall_e = pre_wall_e;
-    s->pre_breaks = pre_breaks;
+  chunk_sums *chunks = s->chunks;
+  const finish_ctx fc = {m, a, P, F, half_prev, 0.5 * dt, dt, rot, energies, g_norm};
+#pragma omp parallel for num_threads(nthreads) schedule(static) if (par_particles)
+  for (size_t c = 0; c < n_chunks; c++) {
+    size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+    finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
   }
+  chunk_sums all;
+  chunk_sums_init(&all);
+  for (size_t c = 0; c < n_chunks; c++)
+    chunk_sums_add(&all, &chunks[c]);
+  const pass_sums sum = all.sum;
+  const size_t moving = all.moving, coasting = all.coasting;
+  s->prepared = 1;
+  s->prepared_n = n;
+  s->pre_max_ov = all.pre.max_ov;
+  s->pre_v_eq2 = all.pre.v_eq2;
+  s->pre_approach_v = all.pre.approach_v;
+  s->pre_approach_t = all.pre.approach_t;
+  s->pre_contacts = all.pre.contacts;
+  s->pre_wall_e = all.pre_wall_e;
+  s->pre_breaks = all.pre_breaks;
   rep->kinetic = sum.ke;
   rep->max_speed = sqrt(sum.vmax2);
   rep->max_drift_speed = sqrt(sum.drift2);

@@ -89,7 +89,8 @@ typedef struct sd_dem_scratch {
   double *vp; /* per particle packed row: position, radius, mass, material, frozen,
                  predicted velocity and spin (SD_DEM_ROW_DOUBLES) */
   double *fk; /* per particle force and torque accumulators (8) */
-  size_t cap_pairs, cap_particles, cap_pe, cap_fk;
+  struct chunk_sums *chunks; /* per chunk of rows: the sums of the finishing pass */
+  size_t cap_pairs, cap_particles, cap_pe, cap_fk, cap_chunks;
   /* rows prepared for the next step (see sd_dem_arrays.continues) */
   int prepared;
   size_t prepared_n;
