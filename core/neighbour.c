@@ -228,9 +228,21 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
   double limit = 0.5 * nb->skin - 1.25 * nb->disp_growth;
   double limit2 = limit > 0.0 ? limit * limit : -1.0;
   double dmax2 = 0.0, dmax = 0.0;
+  int rebuild = 0;
+  /* this check runs before every sub-step: on large sets the rows are split
+   * among the threads (a maximum does not depend on the order) and the scan
+   * does not stop at the first row that moved too far */
+#pragma omp parallel for schedule(static) reduction(max                                            \
+                                                    : dmax, dmax2)                                 \
+    reduction(|                                                                                    \
+              : rebuild) if (v.n > 8192)
   for (size_t i = 0; i < v.n; i++) {
-    if (v.id[i] != nb->id0[i])
-      return 1;
+    if (rebuild)
+      continue;
+    if (v.id[i] != nb->id0[i]) {
+      rebuild = 1;
+      continue;
+    }
     double dx = min_image(v.x[i] - nb->x0[i], nb->length[0], nb->periodic[0]);
     double dy = min_image(v.y[i] - nb->y0[i], nb->length[1], nb->periodic[1]);
     double dz = min_image(v.z[i] - nb->z0[i], nb->length[2], nb->periodic[2]);
@@ -239,15 +251,16 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
     if (grow_r > 0.0) { /* rare: a growing grain (sintering) */
       double d = sqrt(d2) + grow_r;
       if (!(d <= limit)) /* NaN positions also force a rebuild */
-        return 1;
-      dmax = d > dmax ? d : dmax;
-    } else {
-      /* squared distances: no square root per particle */
-      if (!(d2 <= limit2))
-        return 1;
+        rebuild = 1;
+      else
+        dmax = d > dmax ? d : dmax;
+    } else if (!(d2 <= limit2)) /* squared distances: no square root per particle */
+      rebuild = 1;
+    else
       dmax2 = d2 > dmax2 ? d2 : dmax2;
-    }
   }
+  if (rebuild)
+    return 1;
   dmax = fmax(dmax, sqrt(dmax2));
   nb->disp_growth = fmax(0.0, dmax - nb->disp_last);
   nb->disp_last = dmax;
