@@ -15,9 +15,13 @@
 # usage: dense_compare.sh SLSDEM CHECKPOINT [STEPS [REPS [DT_FRACTION [LMP]]]]
 #        (needs /usr/bin/python3 with h5py; LMP "none": slsdem only; DENSE_SET: more
 #        --set options for slsdem, e.g. "modules.dynamics.dem.freeze_interval=1000000000"
-#        keeps the frozen set of the checkpoint)
+#        keeps the frozen set of the checkpoint; DENSE_THREADS=N: N threads for slsdem and N
+#        MPI ranks for LAMMPS (mpirun), rates per wall-second instead of per CPU-second)
 set -eu
 slsdem=${1:?usage: dense_compare.sh path/to/slsdem CHECKPOINT [steps [reps [dt_fraction [lmp]]]]}
+case $slsdem in # the runs start in a scratch folder
+*/*) slsdem=$(cd "$(dirname "$slsdem")" && pwd)/$(basename "$slsdem") ;;
+esac
 ck=$(cd "$(dirname "${2:?checkpoint}")" && pwd)/$(basename "$2")
 steps=${3:-1000}
 reps=${4:-3}
@@ -39,15 +43,21 @@ print(h5py.File(sys.argv[1], "r")["particles/radius"].shape[1])' "$ck")
 t_a=$(awk -v t="$t0" -v s="$steps" 'BEGIN { printf "%.17g", t + s * 4.0e-8 }')
 t_b=$(awk -v t="$t0" -v s="$steps" 'BEGIN { printf "%.17g", t + 2 * s * 4.0e-8 }')
 extra=""
+threads=${DENSE_THREADS:-1}
+case $threads in
+'' | *[!0-9]* | 0) echo "dense_compare.sh: DENSE_THREADS must be a positive integer, not '$threads'" >&2; exit 2 ;;
+esac
+unit="CPU-s"
+[ "$threads" -gt 1 ] && unit="wall-s"
 for kv in ${DENSE_SET:-}; do
   extra="$extra --set $kv"
 done
 ours_run() { # end_time tag
   # shellcheck disable=SC2086 # extra: one word per option
-  (cd "$work" && /usr/bin/time -f "%U %S s cpu" -o "time_$2.txt" "$slsdem" run "$pipe" --quiet \
-    --threads 1 --restart "$ck" --set run.end_time="$1" --set modules.dynamics.dem.dt_fraction="$frac" \
+  (cd "$work" && /usr/bin/time -f "%U %S %e s cpu" -o "time_$2.txt" "$slsdem" run "$pipe" --quiet \
+    --threads "$threads" --restart "$ck" --set run.end_time="$1" --set modules.dynamics.dem.dt_fraction="$frac" \
     $extra --set outputs.file="out_$2.h5" --metrics-tsv "m_$2.tsv" > /dev/null)
-  awk '{ print $1 + $2 }' "$work/time_$2.txt"
+  if [ "$threads" -gt 1 ]; then awk '{ print $3 }' "$work/time_$2.txt"; else awk '{ print $1 + $2 }' "$work/time_$2.txt"; fi
 }
 have_lmp=0
 if command -v "$lmp" > /dev/null; then
@@ -69,27 +79,33 @@ while [ "$rep" -le "$reps" ]; do
   dps=$(($(metric "$work/m_b.tsv" dynamics.dem.particle_steps) - $(metric "$work/m_a.tsv" dynamics.dem.particle_steps)))
   r=$(awk -v p="$dps" -v a="$ca" -v b="$cb" 'BEGIN { printf "%.4g", p / (b - a) }')
   rg=$(awk -v s="$ds" -v n="$grains" -v a="$ca" -v b="$cb" 'BEGIN { printf "%.4g", s * n / (b - a) }')
-  echo "slsdem  rep $rep: $ds sub-steps, $dps particle-steps in $(awk -v a="$ca" -v b="$cb" 'BEGIN { printf "%.3g", b - a }') CPU-s: $r per CPU-s ($rg per grain-step)"
+  echo "slsdem  rep $rep: $ds sub-steps, $dps particle-steps in $(awk -v a="$ca" -v b="$cb" 'BEGIN { printf "%.3g", b - a }') $unit: $r per $unit ($rg per grain-step)"
   ours_rates="$ours_rates $r"
   ours_grain_rates="$ours_grain_rates $rg"
   if [ "$have_lmp" = 1 ]; then
-    out=$(cd "$work" && OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var data bed.data \
-      -var steps "$steps" -var here "$here" -in "$here/lammps_dense.in" 2>&1)
+    if [ "$threads" -gt 1 ]; then
+      out=$(cd "$work" && OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np "$threads" "$lmp" -nocite \
+        -log none -var data bed.data -var steps "$steps" -var here "$here" -in "$here/lammps_dense.in" 2>&1)
+    else
+      out=$(cd "$work" && OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var data bed.data \
+        -var steps "$steps" -var here "$here" -in "$here/lammps_dense.in" 2>&1)
+    fi
     loop=$(printf '%s\n' "$out" | awk '/^Loop time of/ { l = $4 } END { print l }')
     atoms=$(printf '%s\n' "$out" | awk '/^Loop time of/ { a = $(NF - 1) } END { print a }')
     use=$(printf '%s\n' "$out" | awk '/% CPU use/ { u = $1 } END { print u }')
     [ -z "$loop" ] && { printf '%s\n' "$out" | tail -5; exit 1; }
+    if [ "$threads" -gt 1 ]; then use=100; fi # per wall-second: the loop time as it is
     lr=$(awk -v l="$loop" -v u="${use:-100}" -v s="$steps" -v n="$atoms" 'BEGIN { printf "%.4g", s * n / (l * u / 100) }')
-    echo "LAMMPS  rep $rep: $steps steps of $atoms atoms in $loop s at ${use:-100} % CPU: $lr per CPU-s"
+    echo "LAMMPS  rep $rep: $steps steps of $atoms atoms in $loop s at ${use:-100} % CPU (MPI ranks: $threads): $lr per $unit"
     lmp_rates="$lmp_rates $lr"
   fi
   rep=$((rep + 1))
 done
 om=$(echo "$ours_rates" | median)
 ogm=$(echo "$ours_grain_rates" | median)
-echo "slsdem median: $om particle-steps per CPU-s ($ogm per grain-step of all $grains grains), bed at t = $t0 s"
+echo "slsdem median (threads: $threads): $om particle-steps per $unit ($ogm per grain-step of all $grains grains), bed at t = $t0 s"
 if [ "$have_lmp" = 1 ]; then
   lm=$(echo "$lmp_rates" | median)
-  echo "LAMMPS median: $lm particle-steps per CPU-s"
+  echo "LAMMPS median (MPI ranks: $threads): $lm particle-steps per $unit"
   echo "ratio slsdem / LAMMPS: $(awk -v a="$om" -v b="$lm" 'BEGIN { printf "%.2f", a / b }') (integrated grains), $(awk -v a="$ogm" -v b="$lm" 'BEGIN { printf "%.2f", a / b }') (all grains)"
 fi
