@@ -519,8 +519,10 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
     v[5] = a->wz[i] + half_prev * a->tz[i] * ii;
   } else
     v[3] = v[4] = v[5] = 0.0;
-  double f[3] = {mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2]};
-  double t[3] = {0.0, 0.0, 0.0};
+  /* scalars, not arrays: arrays stay on the stack and their reload as one
+   * 16-byte load after two 8-byte stores stalls (no store forwarding) */
+  double f0 = mi * m->gravity[0], f1 = mi * m->gravity[1], f2 = mi * m->gravity[2];
+  double t0 = 0.0, t1 = 0.0, t2 = 0.0;
   double wall_e = 0.0;
   double pos[3] = {pk[0], pk[1], pk[2]};
   for (int ax = 0; ax < 3; ax++) {
@@ -570,14 +572,16 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
           double ft[3] = {-ftm * vt[0] / vtm, -ftm * vt[1] / vtm, -ftm * vt[2] / vtm};
           double tq[3];
           cross(nv, ft, tq);
-          for (int c3 = 0; c3 < 3; c3++) {
+          for (int c3 = 0; c3 < 3; c3++)
             fw[c3] += ft[c3];
-            t[c3] += li * tq[c3];
-          }
+          t0 += li * tq[0];
+          t1 += li * tq[1];
+          t2 += li * tq[2];
         }
       }
-      for (int c3 = 0; c3 < 3; c3++)
-        f[c3] += fw[c3];
+      f0 += fw[0];
+      f1 += fw[1];
+      f2 += fw[2];
     }
   }
   if (m->blade) {
@@ -599,16 +603,17 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
       double v2 = vn * vn + 2.0 * en / mi;
       if (v2 > st->v_eq2)
         st->v_eq2 = v2;
-      for (int c3 = 0; c3 < 3; c3++)
-        f[c3] += fb[c3];
+      f0 += fb[0];
+      f1 += fb[1];
+      f2 += fb[2];
     }
   }
-  fk[0] = f[0];
-  fk[1] = f[1];
-  fk[2] = f[2];
-  fk[3] = t[0];
-  fk[4] = t[1];
-  fk[5] = t[2];
+  fk[0] = f0;
+  fk[1] = f1;
+  fk[2] = f2;
+  fk[3] = t0;
+  fk[4] = t1;
+  fk[5] = t2;
   return wall_e;
 }
 
