@@ -82,15 +82,22 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   memset(s, 0, sizeof *s);
 }
 
+/* Scratch rows start on a 128-byte boundary: a packed row (16 doubles) then
+ * fills exactly two cache lines and a force row (8) one. malloc's large
+ * blocks start 16 bytes past a page, which made every row straddle one line
+ * more. The content is kept across a growth. */
 static int grow(double **p, size_t *cap, size_t need, size_t per) {
   if (need <= *cap && *p)
     return 0;
   size_t c = *cap ? *cap : 256;
   while (c < need)
     c *= 2;
-  double *q = realloc(*p, c * per * sizeof *q);
-  if (!q)
+  void *q = NULL;
+  if (posix_memalign(&q, 128, c * per * sizeof(double)) != 0)
     return SLSDEM_ERR_NOMEM;
+  if (*p)
+    memcpy(q, *p, *cap * per * sizeof(double));
+  free(*p);
   *p = q;
   *cap = c;
   return 0;
