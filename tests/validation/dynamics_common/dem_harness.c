@@ -6,6 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 static void reg(sd_field_set *set, const char *name, slsdem_field_type t, int comps) {
   char why[256];
@@ -124,6 +127,11 @@ void world_arrays(dem_world *w, sd_dem_arrays *a) {
 
 int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   int rc;
+#ifdef _OPENMP
+  /* the core's loops (the neighbour check) use as many threads as the kernel,
+   * as the program sets them from run.threads */
+  omp_set_num_threads(w->model.threads > 0 ? w->model.threads : 1);
+#endif
   if (sd_neighbour_needs_rebuild(&w->nb, &w->p) &&
       (rc = sd_neighbour_build(&w->nb, &w->p, &w->scene, &w->pairs)) != 0) {
     fprintf(stderr, "neighbour build: %s\n", w->nb.why);
