@@ -79,6 +79,9 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(s->vp);
   free(s->fk);
   free(s->chunks);
+  free(s->row_work);
+  free(s->pair_work);
+  free(s->bounds);
   memset(s, 0, sizeof *s);
 }
 
@@ -921,9 +924,10 @@ static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3]
 
 /* Pairs [q0, q1) of a Hertz model without rolling resistance. In slot mode
  * the caller has zeroed nothing: pairs not in contact get zero slots here. */
-static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0,
-                        size_t q1, double dt_hist, int rot, contact_block_fn fn, contact_block *b,
-                        pair_sink *sink, step_stats *st) {
+static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0,
+                          size_t q1, double dt_hist, int rot, contact_block_fn fn, contact_block *b,
+                          pair_sink *sink, step_stats *st) {
+  size_t skipped = 0;
   const int hist_on = a->hx != NULL;
   const uint8_t *coast = a->coast;
   const int32_t *frozen = a->frozen;
@@ -941,6 +945,7 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
         if (sink->pe)
           sink->pe[q] = 0.0;
       }
+      skipped++;
       continue;
     }
     const double *pi = P + PK * i, *pj = P + PK * j;
@@ -991,6 +996,7 @@ static void hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P
       block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
   }
   block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
+  return q1 - q0 - skipped; /* the pairs whose rows were read */
 }
 
 /* What one moving row adds to the report's sums (returned by value, so that
@@ -1086,7 +1092,59 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
 
 /* What pass 3 adds up over a chunk of rows: the report's sums, and the
  * statistics of the next step's rows it prepares. */
-enum { ROW_CHUNK = 4096 }; /* rows per chunk of the finishing pass's sums */
+/* rows per chunk of the finishing pass (its sums are added by chunk: part of
+ * the report's bits), pairs per chunk of the threaded pair loop */
+enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
+
+/* This thread's number in the enclosing parallel region (0 outside one). */
+static inline size_t thread_id(void) {
+#ifdef _OPENMP
+  return (size_t)omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+/* work[] of nc chunks, kept from the last step when the chunk count is the
+ * same (*filled_for == key), else set to 1 (equal work). Returns 0 or
+ * SLSDEM_ERR_NOMEM. */
+static int work_table(double **work, size_t *cap, size_t *filled_for, size_t nc, size_t key) {
+  if (*cap < nc) {
+    double *w = realloc(*work, (nc ? nc : 1) * sizeof *w);
+    if (!w)
+      return SLSDEM_ERR_NOMEM;
+    *work = w;
+    *cap = nc;
+    *filled_for = (size_t)-1;
+  }
+  if (*filled_for != key) {
+    for (size_t c = 0; c < nc; c++)
+      (*work)[c] = 1.0;
+    *filled_for = key;
+  }
+  return 0;
+}
+
+/* Bounds of nt contiguous ranges of the chunks [0, nc) with about equal
+ * sums of work[] (bounds[0] = 0, bounds[nt] = nc). Contiguous, not dealt out
+ * in turn: each core then keeps finding in its cache the rows it wrote in the
+ * last pass (dealing chunks out in turn balanced the work but ran far
+ * slower). */
+static void split_work(const double *work, size_t nc, size_t nt, size_t *bounds) {
+  double total = 0.0;
+  for (size_t c = 0; c < nc; c++)
+    total += work[c];
+  bounds[0] = 0;
+  double prefix = 0.0;
+  size_t c = 0;
+  for (size_t t = 1; t < nt; t++) {
+    double goal = total * (double)t / (double)nt;
+    while (c < nc && prefix + 0.5 * work[c] < goal)
+      prefix += work[c++];
+    bounds[t] = c;
+  }
+  bounds[nt] = nc;
+}
 
 typedef struct chunk_sums chunk_sums;
 struct chunk_sums {
@@ -1228,6 +1286,28 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   }
   s->prepared = 0;
 
+  /* the threads' shares: contiguous ranges of row chunks and of pair chunks
+   * with equal work, as the last step measured it */
+  const size_t n_chunks = (n + ROW_CHUNK - 1) / ROW_CHUNK;
+  const size_t n_pchunks = (np + PAIR_CHUNK - 1) / PAIR_CHUNK;
+  size_t *row_bounds = NULL, *pair_bounds = NULL;
+  if (par_pairs || par_particles) {
+    if (s->cap_bounds < 2 * ((size_t)nthreads + 1)) {
+      size_t *b = realloc(s->bounds, 2 * ((size_t)nthreads + 1) * sizeof *b);
+      if (!b)
+        return SLSDEM_ERR_NOMEM;
+      s->bounds = b;
+      s->cap_bounds = 2 * ((size_t)nthreads + 1);
+    }
+    row_bounds = s->bounds;
+    pair_bounds = s->bounds + nthreads + 1;
+    if ((rc = work_table(&s->row_work, &s->cap_row_work, &s->row_work_for, n_chunks, n)) != 0 ||
+        (rc = work_table(&s->pair_work, &s->cap_pair_work, &s->pair_work_for, n_pchunks, np)) != 0)
+      return rc;
+    split_work(s->row_work, n_chunks, (size_t)nthreads, row_bounds);
+    split_work(s->pair_work, n_pchunks, (size_t)nthreads, pair_bounds);
+  }
+
   /* 2. pair forces, summed in list order after the walls (deterministic and
    * independent of the thread count: parallel runs fill per-pair slots and
    * sum them in the same order) */
@@ -1243,13 +1323,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       if (blocked) {
         contact_block b;
         pair_sink sink = {NULL, pf, pe, 0.0};
-#ifdef _OPENMP
-        size_t nt = (size_t)omp_get_num_threads(), id = (size_t)omp_get_thread_num();
-#else
-        size_t nt = 1, id = 0;
-#endif
-        size_t q0 = np * id / nt, q1 = np * (id + 1) / nt;
-        hertz_pairs(m, a, P, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
+        size_t id = thread_id();
+        /* each pair has its own slot: who computes it does not change the bits */
+        for (size_t c = pair_bounds[id]; c < pair_bounds[id + 1]; c++) {
+          size_t q0 = c * PAIR_CHUNK, q1 = q0 + PAIR_CHUNK < np ? q0 + PAIR_CHUNK : np;
+          size_t read = hertz_pairs(m, a, P, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
+          s->pair_work[c] = (double)read + 0.25 * (double)(q1 - q0); /* a skip is not free */
+        }
       } else {
         pair_memo memo;
         memo_init(&memo);
@@ -1274,12 +1354,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
      * every row gets its terms in the order of the one-thread loop */
 #pragma omp parallel num_threads(nthreads)
     {
-#ifdef _OPENMP
-      size_t nt = (size_t)omp_get_num_threads(), id = (size_t)omp_get_thread_num();
-#else
-      size_t nt = 1, id = 0;
-#endif
-      add_pairs_to_rows(F, a->pairs, pf, np, n * id / nt, n * (id + 1) / nt, rot);
+      size_t id = thread_id();
+      size_t r0 = row_bounds[id] * ROW_CHUNK, r1 = row_bounds[id + 1] * ROW_CHUNK;
+      add_pairs_to_rows(F, a->pairs, pf, np, r0 < n ? r0 : n, r1 < n ? r1 : n, rot);
     }
     if (pe)
       for (size_t q = 0; q < np; q++)
@@ -1312,7 +1389,6 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
    * count (each row's own arithmetic never did) */
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
-  const size_t n_chunks = (n + ROW_CHUNK - 1) / ROW_CHUNK;
   if (s->cap_chunks < n_chunks) {
     chunk_sums *c = realloc(s->chunks, n_chunks * sizeof *c);
     if (!c)
@@ -1322,11 +1398,25 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   }
   chunk_sums *chunks = s->chunks;
   const finish_ctx fc = {m, a, P, F, half_prev, 0.5 * dt, dt, rot, energies, g_norm};
-#pragma omp parallel for num_threads(nthreads) schedule(static) if (par_particles)
-  for (size_t c = 0; c < n_chunks; c++) {
-    size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
-    finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
-  }
+  if (par_particles) {
+#pragma omp parallel num_threads(nthreads)
+    {
+      size_t id = thread_id();
+      for (size_t c = row_bounds[id]; c < row_bounds[id + 1]; c++) {
+        size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+        finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
+        /* the next step's shares: a row in contact costs about three coasting
+         * or frozen ones */
+        const chunk_sums *k = &chunks[c];
+        s->row_work[c] = 3.0 * (double)(k->moving - k->coasting) + (double)k->coasting +
+                         (double)(r1 - c * ROW_CHUNK - k->moving);
+      }
+    }
+  } else
+    for (size_t c = 0; c < n_chunks; c++) {
+      size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+      finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
+    }
   chunk_sums all;
   chunk_sums_init(&all);
   for (size_t c = 0; c < n_chunks; c++)

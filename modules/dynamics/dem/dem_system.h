@@ -90,7 +90,13 @@ typedef struct sd_dem_scratch {
                  predicted velocity and spin (SD_DEM_ROW_DOUBLES) */
   double *fk; /* per particle force and torque accumulators (8) */
   struct chunk_sums *chunks; /* per chunk of rows: the sums of the finishing pass */
-  size_t cap_pairs, cap_particles, cap_pe, cap_fk, cap_chunks;
+  /* threaded runs: the work the last step found per chunk of rows and of
+   * pairs (for the threads' shares), the shares' bounds */
+  double *row_work, *pair_work;
+  size_t *bounds;
+  size_t row_work_for, pair_work_for; /* the row and pair counts they were measured for */
+  size_t cap_pairs, cap_particles, cap_pe, cap_fk, cap_chunks, cap_row_work, cap_pair_work,
+      cap_bounds;
   /* rows prepared for the next step (see sd_dem_arrays.continues) */
   int prepared;
   size_t prepared_n;
