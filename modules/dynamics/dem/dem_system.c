@@ -1096,12 +1096,23 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
  * the report's bits), pairs per chunk of the threaded pair loop */
 enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
 
-/* This thread's number in the enclosing parallel region (0 outside one). */
+/* This thread's number in the enclosing parallel region, and the region's
+ * team size (0 and 1 outside one). The shares are made for the threads asked
+ * for; a runtime may grant fewer, so each thread takes the shares id,
+ * id + team, ... and every share is done whatever the team. */
 static inline size_t thread_id(void) {
 #ifdef _OPENMP
   return (size_t)omp_get_thread_num();
 #else
   return 0;
+#endif
+}
+
+static inline size_t team_size(void) {
+#ifdef _OPENMP
+  return (size_t)omp_get_num_threads();
+#else
+  return 1;
 #endif
 }
 
@@ -1323,13 +1334,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       if (blocked) {
         contact_block b;
         pair_sink sink = {NULL, pf, pe, 0.0};
-        size_t id = thread_id();
         /* each pair has its own slot: who computes it does not change the bits */
-        for (size_t c = pair_bounds[id]; c < pair_bounds[id + 1]; c++) {
-          size_t q0 = c * PAIR_CHUNK, q1 = q0 + PAIR_CHUNK < np ? q0 + PAIR_CHUNK : np;
-          size_t read = hertz_pairs(m, a, P, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
-          s->pair_work[c] = (double)read + 0.25 * (double)(q1 - q0); /* a skip is not free */
-        }
+        for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
+          for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
+            size_t q0 = c * PAIR_CHUNK, q1 = q0 + PAIR_CHUNK < np ? q0 + PAIR_CHUNK : np;
+            size_t read = hertz_pairs(m, a, P, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
+            s->pair_work[c] = (double)read + 0.25 * (double)(q1 - q0); /* a skip is not free */
+          }
       } else {
         pair_memo memo;
         memo_init(&memo);
@@ -1354,9 +1365,10 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
      * every row gets its terms in the order of the one-thread loop */
 #pragma omp parallel num_threads(nthreads)
     {
-      size_t id = thread_id();
-      size_t r0 = row_bounds[id] * ROW_CHUNK, r1 = row_bounds[id + 1] * ROW_CHUNK;
-      add_pairs_to_rows(F, a->pairs, pf, np, r0 < n ? r0 : n, r1 < n ? r1 : n, rot);
+      for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
+        size_t r0 = row_bounds[t] * ROW_CHUNK, r1 = row_bounds[t + 1] * ROW_CHUNK;
+        add_pairs_to_rows(F, a->pairs, pf, np, r0 < n ? r0 : n, r1 < n ? r1 : n, rot);
+      }
     }
     if (pe)
       for (size_t q = 0; q < np; q++)
@@ -1401,16 +1413,16 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   if (par_particles) {
 #pragma omp parallel num_threads(nthreads)
     {
-      size_t id = thread_id();
-      for (size_t c = row_bounds[id]; c < row_bounds[id + 1]; c++) {
-        size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
-        finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
-        /* the next step's shares: a row in contact costs about three coasting
-         * or frozen ones */
-        const chunk_sums *k = &chunks[c];
-        s->row_work[c] = 3.0 * (double)(k->moving - k->coasting) + (double)k->coasting +
-                         (double)(r1 - c * ROW_CHUNK - k->moving);
-      }
+      for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
+        for (size_t c = row_bounds[t]; c < row_bounds[t + 1]; c++) {
+          size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+          finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
+          /* the next step's shares: a row in contact costs about three coasting
+           * or frozen ones */
+          const chunk_sums *k = &chunks[c];
+          s->row_work[c] = 3.0 * (double)(k->moving - k->coasting) + (double)k->coasting +
+                           (double)(r1 - c * ROW_CHUNK - k->moving);
+        }
     }
   } else
     for (size_t c = 0; c < n_chunks; c++) {
