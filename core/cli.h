@@ -19,8 +19,10 @@ enum {
 
 typedef struct sd_cli {
   const char *command, *file, *summary, *restart, *module_name;
-  const char **sets;
+  const char **sets; /* --set KEY=VALUE, and --unset KEY as "~KEY", in command-line order */
   size_t n_sets;
+  char **unset_texts; /* the "~KEY" strings (owned) */
+  size_t n_unset_texts;
   const char **module_dirs;
   size_t n_module_dirs;
   int quiet, threads;

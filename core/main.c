@@ -18,19 +18,29 @@
 #include <string.h>
 
 static void usage(FILE *f) {
-  fprintf(f, "usage: slsdem run FILE [--set KEY=VALUE]... [--module-path DIR]... [--summary "
-             "FILE.json]\n"
-             "                       [--restart CHECKPOINT] [--threads N] [--quiet] [--metrics-tsv "
-             "FILE]\n"
-             "       slsdem check FILE [--set KEY=VALUE]... [--module-path DIR]...\n"
-             "       slsdem modules [NAME] [--module-path DIR]...\n"
-             "       slsdem sweep FILE --vary KEY=V1,V2,... [--vary ...] [--jobs N] [--table "
-             "OUT.csv] [run options]\n"
-             "       slsdem study FILE --vary KEY=V1,V2,... --metric NAME [--reference VALUE] "
-             "[--jobs N] [--table OUT.csv]\n"
-             "       slsdem --version\n"
-             "Exit codes: 0 ok, 1 run failed, 2 usage, 3 invalid pipeline, 4 module refused,\n"
-             "5 output not writable, 130 interrupted.\n");
+  fprintf(f,
+          "usage: slsdem run FILE [--set KEY=VALUE]... [--unset KEY]... [--module-path DIR]... "
+          "[--summary FILE.json]\n"
+          "                       [--restart CHECKPOINT] [--threads N] [--quiet] [--metrics-tsv "
+          "FILE]\n"
+          "       slsdem check FILE [--set KEY=VALUE]... [--unset KEY]... [--module-path DIR]...\n"
+          "       slsdem modules [NAME] [--module-path DIR]...\n"
+          "       slsdem sweep FILE --vary KEY=V1,V2,... [--vary ...] [--jobs N] [--table "
+          "OUT.csv] [run options]\n"
+          "       slsdem study FILE --vary KEY=V1,V2,... --metric NAME [--reference VALUE] "
+          "[--jobs N] [--table OUT.csv]\n"
+          "       slsdem --version\n"
+          "Exit codes: 0 ok, 1 run failed, 2 usage, 3 invalid pipeline, 4 module refused,\n"
+          "5 output not writable, 130 interrupted.\n");
+}
+
+static void cli_free(sd_cli *c) {
+  for (size_t k = 0; k < c->n_unset_texts; k++)
+    free(c->unset_texts[k]);
+  free(c->unset_texts);
+  free(c->sets);
+  free(c->module_dirs);
+  free(c->vary);
 }
 
 static int parse_args(int argc, char **argv, sd_cli *c) {
@@ -38,7 +48,8 @@ static int parse_args(int argc, char **argv, sd_cli *c) {
   c->sets = calloc((size_t)argc, sizeof *c->sets);
   c->module_dirs = calloc((size_t)argc, sizeof *c->module_dirs);
   c->vary = calloc((size_t)argc, sizeof *c->vary);
-  if (!c->sets || !c->module_dirs || !c->vary)
+  c->unset_texts = calloc((size_t)argc, sizeof *c->unset_texts);
+  if (!c->sets || !c->module_dirs || !c->vary || !c->unset_texts)
     return -1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -51,6 +62,19 @@ static int parse_args(int argc, char **argv, sd_cli *c) {
       NEED_VALUE c->sets[c->n_sets++] = argv[++i];
     } else if (!strncmp(a, "--set=", 6)) {
       c->sets[c->n_sets++] = a + 6;
+    } else if (!strcmp(a, "--unset") || !strncmp(a, "--unset=", 8)) {
+      const char *key = a[7] == '=' ? a + 8 : NULL;
+      if (!key) {
+        NEED_VALUE key = argv[++i];
+      }
+      /* an override that removes a key: "~KEY" (pipeline_override.c) */
+      char *text = malloc(strlen(key) + 2);
+      if (!text)
+        return -1;
+      text[0] = '~';
+      strcpy(text + 1, key);
+      c->unset_texts[c->n_unset_texts++] = text;
+      c->sets[c->n_sets++] = text;
     } else if (!strcmp(a, "--module-path")) {
       NEED_VALUE c->module_dirs[c->n_module_dirs++] = argv[++i];
     } else if (!strcmp(a, "--summary")) {
@@ -96,9 +120,7 @@ int main(int argc, char **argv) {
   sd_cli c;
   if (parse_args(argc, argv, &c) != 0) {
     usage(stderr);
-    free(c.sets);
-    free(c.module_dirs);
-    free(c.vary);
+    cli_free(&c);
     return EXIT_USAGE;
   }
   int status;
@@ -133,8 +155,6 @@ int main(int argc, char **argv) {
       sd_loader_free(&l);
     }
   }
-  free(c.sets);
-  free(c.module_dirs);
-  free(c.vary);
+  cli_free(&c);
   return status;
 }

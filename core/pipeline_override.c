@@ -9,6 +9,10 @@
  * "[0, 0, -9.81]" and "{x: wall}" work too. Errors are reported at
  * "--set:N:COL": N is the override's number (1-based), COL the position in
  * its text.
+ *
+ * An override "~path.to.key" (from --unset path.to.key) removes that key
+ * of a mapping, a module included: "~modules.dynamics.dem". The key must
+ * exist. Overrides apply in order, so a later --set may add it back.
  */
 #include "pipeline_internal.h"
 
@@ -18,20 +22,48 @@
 #include <string.h>
 
 #define SET_FILE "--set"
+#define UNSET_FILE "--unset"
 
 typedef struct ov {
   sd_pload *L;
-  const char *text; /* the whole override */
-  size_t eq;        /* index of '=' (end of the path) */
+  const char *text; /* the whole override (after the '~' of an unset) */
+  size_t eq;        /* index of '=' (end of the path); an unset: the text's length */
   int line;         /* override number */
+  int unset;        /* 1: remove the key instead of setting it */
   sd_ynode *value;  /* parsed before the path is walked, so a bad value changes nothing */
 } ov;
 
-static sd_mark at(const ov *o, size_t pos) { return (sd_mark){SET_FILE, o->line, (int)pos + 1}; }
+static sd_mark at(const ov *o, size_t pos) {
+  return (sd_mark){o->unset ? UNSET_FILE : SET_FILE, o->line, (int)pos + 1};
+}
 
 static void ov_err(const ov *o, size_t pos, const char *hint, const char *what, const char *path) {
-  sd_ld_err(o->L, at(o, pos), NULL, hint, "--set '%.300s': %s%s%s", o->text, what,
-            path && *path ? " at " : "", path && *path ? path : "");
+  sd_ld_err(o->L, at(o, pos), NULL, hint, "%s '%.300s': %s%s%s", o->unset ? UNSET_FILE : SET_FILE,
+            o->text, what, path && *path ? " at " : "", path && *path ? path : "");
+}
+
+/* Removes key k of mapping n. */
+static int remove_key(sd_ynode *n, size_t k) {
+  sd_ynode_free(n->keys[k]);
+  sd_ynode_free(n->values[k]);
+  for (size_t t = k + 1; t < n->n; t++) {
+    n->keys[t - 1] = n->keys[t];
+    n->values[t - 1] = n->values[t];
+  }
+  n->n--;
+  return 0;
+}
+
+/* The keys of mapping n as "a, b, c" (for a hint). */
+static void key_list(const sd_ynode *n, char *out, size_t cap) {
+  size_t used = 0;
+  out[0] = '\0';
+  for (size_t k = 0; k < n->n && used + 1 < cap; k++) {
+    int w = snprintf(out + used, cap - used, "%s%s", k ? ", " : "", n->keys[k]->text);
+    if (w < 0)
+      break;
+    used += (size_t)w;
+  }
 }
 
 /* Parses the index of a list step starting at *pos; returns -1 on error. */
@@ -85,18 +117,37 @@ static int apply_one(ov *o, sd_ynode **root) {
 
 static int walk(ov *o, sd_ynode **root) {
   const char *s = o->text;
-  const char *eqp = strchr(s, '=');
-  if (!eqp) {
-    ov_err(o, strlen(s), "write --set path.to.key=value", "missing '='", NULL);
-    return -1;
+  if (o->unset) {
+    const char *eqp = strchr(s, '=');
+    if (eqp) {
+      ov_err(o, (size_t)(eqp - s), "write --unset path.to.key (no value)",
+             "--unset takes a key path, not a value", NULL);
+      return -1;
+    }
+    o->eq = strlen(s);
+    if (o->eq == 0) {
+      ov_err(o, 0, "write --unset path.to.key", "empty key path", NULL);
+      return -1;
+    }
+    if (!*root) {
+      ov_err(o, 0, "the pipeline is empty", "no key to remove", NULL);
+      return -1;
+    }
+  } else {
+    const char *eqp = strchr(s, '=');
+    if (!eqp) {
+      ov_err(o, strlen(s), "write --set path.to.key=value", "missing '='", NULL);
+      return -1;
+    }
+    o->eq = (size_t)(eqp - s);
+    if (o->eq == 0) {
+      ov_err(o, 0, "write --set path.to.key=value", "empty key path", NULL);
+      return -1;
+    }
+    if (sd_yaml_parse_value(SET_FILE, o->line, (int)o->eq + 1, s + o->eq + 1, s, &o->value,
+                            o->L->d))
+      return -1;
   }
-  o->eq = (size_t)(eqp - s);
-  if (o->eq == 0) {
-    ov_err(o, 0, "write --set path.to.key=value", "empty key path", NULL);
-    return -1;
-  }
-  if (sd_yaml_parse_value(SET_FILE, o->line, (int)o->eq + 1, s + o->eq + 1, s, &o->value, o->L->d))
-    return -1;
   if (!*root)
     *root = sd_ynode_map((sd_mark){o->L->base_file, 1, 1});
   if (!*root)
@@ -108,6 +159,12 @@ static int walk(ov *o, sd_ynode **root) {
     sd_ynode *n = *slot;
     if (pos >= o->eq)
       return set_value(o, slot);
+    if (o->unset && (sd_ynode_is_null(n) || n->kind == SD_YSCALAR)) {
+      char hint[600];
+      snprintf(hint, sizeof hint, "'%s' holds no keys; remove it with --unset %s", path, path);
+      ov_err(o, pos, hint, "no key to remove", path);
+      return -1;
+    }
     if (sd_ynode_is_null(n)) { /* an empty value becomes a mapping */
       sd_mark m = n->mark;
       sd_ynode_free(n);
@@ -129,8 +186,14 @@ static int walk(ov *o, sd_ynode **root) {
       sd_kpath kp = sd_kp_idx(path, (size_t)k);
       snprintf(path, sizeof path, "%s", kp.s);
       slot = &n->values[k];
-      if (pos >= o->eq)
+      if (pos >= o->eq) {
+        if (o->unset) {
+          ov_err(o, p0, "list items cannot be removed; set the whole list with --set",
+                 "cannot remove a list item", path);
+          return -1;
+        }
         return set_value(o, slot);
+      }
       continue;
     }
     if (n->kind == SD_YSCALAR) {
@@ -162,6 +225,13 @@ static int walk(ov *o, sd_ynode **root) {
       if (found >= 0)
         break;
     }
+    if (found < 0 && o->unset) {
+      char hint[1200], keys[1000];
+      key_list(n, keys, sizeof keys);
+      snprintf(hint, sizeof hint, "keys here: %s", n->n ? keys : "(none)");
+      ov_err(o, pos, hint, "no such key to remove", path);
+      return -1;
+    }
     if (found < 0) { /* create the next segment */
       end = pos;
       while (end < o->eq && s[end] != '.' && s[end] != '[')
@@ -192,6 +262,8 @@ static int walk(ov *o, sd_ynode **root) {
       }
       found = (long)n->n - 1;
     }
+    if (o->unset && end == o->eq)
+      return remove_key(n, (size_t)found);
     sd_kpath kp = sd_kp_key(path, n->keys[found]->text);
     snprintf(path, sizeof path, "%s", kp.s);
     slot = &n->values[found];
@@ -209,7 +281,9 @@ static int walk(ov *o, sd_ynode **root) {
 int sd_apply_overrides(sd_pload *L, sd_ynode **root, const char *const *overrides, size_t n) {
   int bad = 0;
   for (size_t k = 0; k < n; k++) {
-    ov o = {L, overrides[k] ? overrides[k] : "", 0, (int)k + 1, NULL};
+    const char *text = overrides[k] ? overrides[k] : "";
+    int unset = text[0] == '~';
+    ov o = {L, unset ? text + 1 : text, 0, (int)k + 1, unset, NULL};
     if (apply_one(&o, root))
       bad = 1;
   }

@@ -431,6 +431,38 @@ static void overrides(void) {
   CHECK(v && v->real == 3 && v->given);
   sd_pipeline_free(&p);
 
+  /* --unset (an override "~KEY") removes a module or a key; overrides apply in
+   * order, so a later --set adds it back */
+  const char *y4 = HEAD "modules:\n  conduction.contact: {integrator: explicit}\n"
+                        "  sintering.viscous: {gap_min: 1.0e-9}\n"
+                        "run: {end_time: 0.5, dt_max: 1.0e-3}\n";
+  const char *set4[] = {"~modules.conduction.contact", "~run.dt_max"};
+  CHECK(load(DIR "/p.yaml", y4, set4, 2, &p) == 0);
+  CHECK(p.n_modules == 1 && !strcmp(p.modules[0].name, "sintering.viscous"));
+  CHECK(p.run.dt_max != 1.0e-3); /* back to its default */
+  sd_pipeline_free(&p);
+  const char *set5[] = {"~modules.sintering.viscous", "modules.sintering.viscous.gap_min=2.0e-9"};
+  CHECK(load(DIR "/p.yaml", y4, set5, 2, &p) == 0);
+  CHECK(p.n_modules == 2);
+  v = param(&p, "sintering.viscous", "gap_min");
+  CHECK(v && v->real == 2e-9);
+  sd_pipeline_free(&p);
+  /* refused: a key that is not there (the hint lists the keys), a value,
+   * a list item, a key under a value */
+  const char *bad_unset[][2] = {{"~modules.conduction.contcat", "keys here: conduction.contact"},
+                                {"~run.end_time=1", "takes a key path, not a value"},
+                                {"~scene.domain.max[0]", "cannot remove a list item"},
+                                {"~run.end_time.x", "no key to remove"}};
+  for (size_t k = 0; k < sizeof bad_unset / sizeof bad_unset[0]; k++) {
+    sd_diag d = {0};
+    CHECK(sd_pipeline_load_string(DIR "/p.yaml", y4, strlen(y4), &bad_unset[k][0], 1,
+                                  &fake_catalogue, &p, &d) != 0);
+    CHECK(d.text && strstr(d.text, "--unset:1:") && strstr(d.text, bad_unset[k][1]));
+    if (!(d.text && strstr(d.text, bad_unset[k][1])))
+      fprintf(stderr, "unset case %zu: %s\n", k, d.text ? d.text : "(no message)");
+    sd_diag_free(&d);
+  }
+
   /* overrides on an empty document build it */
   const char *set2[] = {"slsdem=1", "scene.domain={min: [0, 0, 0], max: [1, 1, 1]}",
                         "run.end_time=1"};
