@@ -109,12 +109,16 @@ static void throughput(long steps, int only_one) {
         tc_cpu[rep] = cpu_now() - c0;
         n = w.p.set.n;
         /* fields, pair list and pair fields, the kernel's scratch rows (packed
-         * particle rows and force accumulators; per-pair slots only when
-         * threaded), the neighbour list's reference positions, radius, id */
+         * particle rows and force accumulators; when threaded, the threads'
+         * pair lists and shared springs, or per-pair slots), the neighbour
+         * list's reference positions, radius, id */
         bytes = field_bytes(&w.p.set) +
-                (field_bytes(&w.pairs.set) + sizeof(slsdem_pair) + 2 * sizeof(int64_t) +
-                 (threads > 1 ? 9 * sizeof(double) : 0)) *
+                (field_bytes(&w.pairs.set) + sizeof(slsdem_pair) + 2 * sizeof(int64_t)) *
                     w.pairs.set.n / n +
+                (w.scratch.cap_pairs * 9 * sizeof(double) +
+                 w.scratch.owned.cap_entries * sizeof(uint64_t) +
+                 w.scratch.owned.cap_defer * (sizeof(size_t) + 3 * sizeof(double))) /
+                    n +
                 w.scratch.cap_particles * SD_DEM_ROW_DOUBLES * sizeof(double) / n +
                 w.scratch.cap_fk * SD_DEM_FORCE_DOUBLES * sizeof(double) / n + 5 * sizeof(double) +
                 sizeof(int64_t);

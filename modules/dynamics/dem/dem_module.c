@@ -444,6 +444,10 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   a.continues = step->substep > 0 && !m->rows_changed && !m->model.blade;
   m->rows_changed = 0;
   a.no_balance = step->substep != step->nsub - 1; /* the settle test reads it on the last */
+  if (SLSDEM_HOST_HAS(host, neighbour_builds)) {
+    double skin_unused;
+    a.pairs_version = (uint64_t)host->neighbour_builds(ctx, &skin_unused);
+  }
   if (m->coast) {
     double skin = 0.0;
     int64_t builds = host->neighbour_builds(ctx, &skin);

@@ -82,6 +82,17 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(s->row_work);
   free(s->pair_work);
   free(s->bounds);
+  sd_dem_owned *o = &s->owned;
+  free(o->bounds);
+  free(o->start);
+  free(o->entries);
+  free(o->defer_start);
+  free(o->defer_n);
+  free(o->defer_q);
+  free(o->defer_h);
+  free(o->chunk_entries);
+  free(o->pair_seconds);
+  free(o->entries_of);
   memset(s, 0, sizeof *s);
 }
 
@@ -708,6 +719,7 @@ enum { CB = 64 };
 typedef struct contact_block {
   int n;
   size_t q[CB], i[CB], j[CB];
+  unsigned char side[CB]; /* 1: add the result into i, 2: into j (3: both) */
   /* in */
   double dx[CB], dy[CB], dz[CB], d2[CB], ri[CB], rj[CB];
   double kn[CB], cn[CB], kt[CB], ct[CB], mu[CB], ms[CB];
@@ -868,12 +880,36 @@ static contact_block_fn contact_block_select(void) {
 }
 
 /* Where the pair results go: summed into the particle accumulators in list
- * order (one thread), or stored in per-pair slots (threads). */
+ * order (one thread, or each thread into its own rows: sd_dem_owned), or
+ * stored in per-pair slots (threads). */
 typedef struct pair_sink {
   double *F;       /* accumulate (NULL: slots) */
   double *pf, *pe; /* slots: 9 per pair, energy per pair (may be NULL) */
   double energy;   /* accumulated energy (F mode) */
+  /* springs of pairs shared with another thread (side 1): written after the
+   * pair loop, so that the other thread still reads the old one */
+  size_t *defer_q;
+  double *defer_h;
+  size_t n_defer;
 } pair_sink;
+
+/* The new spring of pair q: in place when this thread alone reads it (side
+ * 3), deferred when it is shared and this thread owns its i (side 1), not at
+ * all when the other thread owns it (side 2). */
+static inline void spring_store(sd_dem_arrays *a, pair_sink *sink, size_t q, unsigned side,
+                                double hx, double hy, double hz) {
+  if (side == 3) {
+    a->hx[q] = hx;
+    a->hy[q] = hy;
+    a->hz[q] = hz;
+  } else if (side == 1) {
+    size_t k = sink->n_defer++;
+    sink->defer_q[k] = q;
+    sink->defer_h[3 * k] = hx;
+    sink->defer_h[3 * k + 1] = hy;
+    sink->defer_h[3 * k + 2] = hz;
+  }
+}
 
 static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_fn fn,
                         sd_dem_arrays *a, int rot, int hist_on, double dt_hist, pair_sink *sink,
@@ -881,13 +917,13 @@ static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_f
   if (b->n == 0)
     return;
   fn(b, m->clamp, rot, hist_on, dt_hist);
+  long long counted = 0;
   for (int k = 0; k < b->n; k++) {
     size_t q = b->q[k];
-    if (hist_on) {
-      a->hx[q] = b->hx[k];
-      a->hy[q] = b->hy[k];
-      a->hz[q] = b->hz[k];
-    }
+    unsigned side = b->side[k];
+    if (hist_on)
+      spring_store(a, sink, q, side, b->hx[k], b->hy[k], b->hz[k]);
+    counted += side & 1u; /* a shared pair counts once */
     if (b->veq2[k] > st->v_eq2)
       st->v_eq2 = b->veq2[k];
     if (b->ov[k] > st->max_ov)
@@ -897,8 +933,12 @@ static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_f
     if (!rot)
       o[3] = o[4] = o[5] = o[6] = o[7] = o[8] = 0.0;
     if (sink->F) {
-      add_pair(sink->F, b->i[k], b->j[k], o, rot);
-      sink->energy += b->e[k];
+      if (side & 1u) {
+        add_on_i(sink->F, b->i[k], o, rot);
+        sink->energy += b->e[k];
+      }
+      if (side & 2u)
+        add_on_j(sink->F, b->j[k], o, rot);
     } else {
       for (int c = 0; c < 9; c++)
         sink->pf[9 * q + c] = o[c];
@@ -906,7 +946,7 @@ static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_f
         sink->pe[q] = b->e[k];
     }
   }
-  st->contacts += b->n;
+  st->contacts += counted;
   b->n = 0;
 }
 
@@ -922,11 +962,12 @@ static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3]
   }
 }
 
-/* Pairs [q0, q1) of a Hertz model without rolling resistance. In slot mode
- * the caller has zeroed nothing: pairs not in contact get zero slots here. */
-static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0,
-                          size_t q1, double dt_hist, int rot, contact_block_fn fn, contact_block *b,
-                          pair_sink *sink, step_stats *st) {
+/* Pairs [q0, q1) of a Hertz model without rolling resistance, or with a
+ * list the pairs list[q0..q1) (4 q + sides, sd_dem_owned). In slot mode the
+ * caller has zeroed nothing: pairs not in contact get zero slots here. */
+static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P,
+                          const uint64_t *list, size_t q0, size_t q1, double dt_hist, int rot,
+                          contact_block_fn fn, contact_block *b, pair_sink *sink, step_stats *st) {
   size_t skipped = 0;
   const int hist_on = a->hx != NULL;
   const uint8_t *coast = a->coast;
@@ -934,7 +975,9 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
   pair_memo memo;
   memo_init(&memo);
   b->n = 0;
-  for (size_t q = q0; q < q1; q++) {
+  for (size_t e = q0; e < q1; e++) {
+    size_t q = list ? (size_t)(list[e] >> 2) : e;
+    unsigned side = list ? (unsigned)(list[e] & 3u) : 3u;
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
@@ -959,8 +1002,8 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
         if (sink->pe)
           sink->pe[q] = 0.0;
       }
-      if (hist_on && d2 >= rs * rs)
-        a->hx[q] = a->hy[q] = a->hz[q] = 0.0; /* contact lost: spring released */
+      if (hist_on && d2 >= rs * rs) /* contact lost: spring released */
+        spring_store(a, sink, q, side, 0.0, 0.0, 0.0);
       if (d2 > 0.0)
         note_approach(st, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
       continue;
@@ -968,6 +1011,7 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     (void)memo_consts(m, &memo, pi, pj);
     int k = b->n++;
     b->q[k] = q;
+    b->side[k] = (unsigned char)side;
     b->i[k] = i;
     b->j[k] = j;
     b->dx[k] = dx;
@@ -1157,6 +1201,118 @@ static void split_work(const double *work, size_t nc, size_t nt, size_t *bounds)
   bounds[nt] = nc;
 }
 
+/* Seconds on a clock shared by the threads (for their shares only: the
+ * results never depend on it). */
+static inline double wall_seconds(void) {
+#ifdef _OPENMP
+  return omp_get_wtime();
+#else
+  return 0.0;
+#endif
+}
+
+/* Grows *p to hold at least n items of size bytes (contents not kept). */
+static int room(void **p, size_t n, size_t size) {
+  void *q = realloc(*p, (n ? n : 1) * size);
+  if (!q)
+    return SLSDEM_ERR_NOMEM;
+  *p = q;
+  return 0;
+}
+
+/* The threads' own rows and pairs for this pair list (sd_dem_owned), made
+ * when the list, the rows or the thread count changed: the rows split into
+ * nt contiguous ranges of row chunks of equal work as measured (row_work),
+ * then each pair listed, in list order, for the thread of its i and for the
+ * thread of its j. Returns 0 or SLSDEM_ERR_NOMEM. */
+static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, const double *row_work,
+                       size_t n_chunks, size_t nt) {
+  sd_dem_owned *o = &s->owned;
+  size_t n = a->n, np = a->n_pairs;
+  if (o->version == a->pairs_version && o->n == n && o->np == np && o->threads == nt)
+    return 0;
+  o->version = 0; /* until complete */
+  if (o->cap_threads < nt + 1) {
+    if (room((void **)&o->bounds, nt + 1, sizeof(size_t)) ||
+        room((void **)&o->start, nt + 1, sizeof(size_t)) ||
+        room((void **)&o->defer_start, nt + 1, sizeof(size_t)) ||
+        room((void **)&o->defer_n, nt + 1, sizeof(size_t)) ||
+        room((void **)&o->pair_seconds, nt + 1, sizeof(double)) ||
+        room((void **)&o->entries_of, nt + 1, sizeof(double)))
+      return SLSDEM_ERR_NOMEM;
+    o->cap_threads = nt + 1;
+  }
+  if (o->cap_chunks < n_chunks) {
+    if (room((void **)&o->chunk_entries, n_chunks, sizeof(double)))
+      return SLSDEM_ERR_NOMEM;
+    o->cap_chunks = n_chunks;
+  }
+  split_work(row_work, n_chunks, nt, o->bounds);
+  size_t *owner = malloc((n_chunks ? n_chunks : 1) * sizeof *owner);
+  if (!owner)
+    return SLSDEM_ERR_NOMEM;
+  for (size_t t = 0; t < nt; t++)
+    for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
+      owner[c] = t;
+  /* counts: entries and deferred springs per thread */
+  for (size_t t = 0; t <= nt; t++)
+    o->start[t] = o->defer_start[t] = 0;
+  for (size_t c = 0; c < n_chunks; c++)
+    o->chunk_entries[c] = 0.0;
+  for (size_t q = 0; q < np; q++) {
+    size_t ci = (size_t)a->pairs[q].i / ROW_CHUNK, cj = (size_t)a->pairs[q].j / ROW_CHUNK;
+    size_t ti = owner[ci], tj = owner[cj];
+    o->start[ti + 1]++;
+    o->chunk_entries[ci] += 1.0;
+    if (tj != ti) {
+      o->start[tj + 1]++;
+      o->defer_start[ti + 1]++;
+      o->chunk_entries[cj] += 1.0;
+    }
+  }
+  for (size_t t = 0; t < nt; t++) {
+    o->start[t + 1] += o->start[t];
+    o->defer_start[t + 1] += o->defer_start[t];
+    o->entries_of[t] = (double)(o->start[t + 1] - o->start[t]);
+  }
+  int rc = 0;
+  if (o->cap_entries < o->start[nt]) {
+    rc = room((void **)&o->entries, o->start[nt], sizeof(uint64_t));
+    o->cap_entries = rc ? 0 : o->start[nt];
+  }
+  if (!rc && o->cap_defer < o->defer_start[nt]) {
+    rc = room((void **)&o->defer_q, o->defer_start[nt], sizeof(size_t));
+    if (!rc)
+      rc = room((void **)&o->defer_h, 3 * o->defer_start[nt], sizeof(double));
+    o->cap_defer = rc ? 0 : o->defer_start[nt];
+  }
+  if (rc) {
+    free(owner);
+    return rc;
+  }
+  /* fill, in list order, with defer_n as the cursors */
+  for (size_t t = 0; t < nt; t++)
+    o->defer_n[t] = o->start[t];
+  for (size_t q = 0; q < np; q++) {
+    size_t ti = owner[(size_t)a->pairs[q].i / ROW_CHUNK];
+    size_t tj = owner[(size_t)a->pairs[q].j / ROW_CHUNK];
+    if (ti == tj) {
+      o->entries[o->defer_n[ti]++] = ((uint64_t)q << 2) | 3u;
+    } else {
+      o->entries[o->defer_n[ti]++] = ((uint64_t)q << 2) | 1u;
+      o->entries[o->defer_n[tj]++] = ((uint64_t)q << 2) | 2u;
+    }
+  }
+  for (size_t t = 0; t < nt; t++)
+    o->defer_n[t] = 0;
+  free(owner);
+  o->version = a->pairs_version;
+  o->n = n;
+  o->np = np;
+  o->threads = nt;
+  return 0;
+}
+
 typedef struct chunk_sums chunk_sums;
 struct chunk_sums {
   pass_sums sum;
@@ -1252,11 +1408,15 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   const int nthreads = m->threads > 0 ? m->threads : 1;
   const int par_particles = nthreads > 1 && n > 8192 && !energies;
   const int par_pairs = nthreads > 1 && np > 8192;
+  const int blocked = m->law == SD_DEM_HERTZ && !m->rolling;
+  /* threads with their own rows and pairs for the life of the pair list
+   * (sd_dem_owned): no slots, nothing summed after the pairs */
+  const int owner_mode = blocked && par_pairs && par_particles && a->pairs_version != 0;
   int rc;
   if ((rc = grow(&s->vp, &s->cap_particles, n, PK)) != 0 ||
       (rc = grow(&s->fk, &s->cap_fk, n, FK)) != 0)
     return rc;
-  if (par_pairs && (rc = grow(&s->pf, &s->cap_pairs, np, 9)) != 0)
+  if (par_pairs && !owner_mode && (rc = grow(&s->pf, &s->cap_pairs, np, 9)) != 0)
     return rc;
   if (energies && par_pairs && (rc = grow(&s->pe, &s->cap_pe, np, 1)) != 0)
     return rc;
@@ -1315,17 +1475,24 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     if ((rc = work_table(&s->row_work, &s->cap_row_work, &s->row_work_for, n_chunks, n)) != 0 ||
         (rc = work_table(&s->pair_work, &s->cap_pair_work, &s->pair_work_for, n_pchunks, np)) != 0)
       return rc;
-    split_work(s->row_work, n_chunks, (size_t)nthreads, row_bounds);
-    split_work(s->pair_work, n_pchunks, (size_t)nthreads, pair_bounds);
+    if (owner_mode) {
+      if ((rc = owned_lists(s, a, s->row_work, n_chunks, (size_t)nthreads)) != 0)
+        return rc;
+      row_bounds = s->owned.bounds;
+    } else {
+      split_work(s->row_work, n_chunks, (size_t)nthreads, row_bounds);
+      split_work(s->pair_work, n_pchunks, (size_t)nthreads, pair_bounds);
+    }
   }
 
   /* 2. pair forces, summed in list order after the walls (deterministic and
    * independent of the thread count: parallel runs fill per-pair slots and
    * sum them in the same order) */
   double pair_e = 0.0;
-  const int blocked = m->law == SD_DEM_HERTZ && !m->rolling;
   const contact_block_fn block_fn = blocked ? contact_block_select() : NULL;
-  if (par_pairs) {
+  if (owner_mode) {
+    /* with pass 3, below */
+  } else if (par_pairs) {
     double *pf = s->pf, *pe = energies ? s->pe : NULL;
 #pragma omp parallel num_threads(nthreads)
     {
@@ -1333,12 +1500,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       stats_init(&local);
       if (blocked) {
         contact_block b;
-        pair_sink sink = {NULL, pf, pe, 0.0};
+        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0};
         /* each pair has its own slot: who computes it does not change the bits */
         for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
             size_t q0 = c * PAIR_CHUNK, q1 = q0 + PAIR_CHUNK < np ? q0 + PAIR_CHUNK : np;
-            size_t read = hertz_pairs(m, a, P, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
+            size_t read =
+                hertz_pairs(m, a, P, NULL, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
             s->pair_work[c] = (double)read + 0.25 * (double)(q1 - q0); /* a skip is not free */
           }
       } else {
@@ -1375,8 +1543,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         pair_e += pe[q];
   } else if (blocked) {
     contact_block b;
-    pair_sink sink = {F, NULL, NULL, 0.0};
-    hertz_pairs(m, a, P, 0, np, dt_hist, rot, block_fn, &b, &sink, &st);
+    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
+    hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st);
     pair_e = sink.energy;
   } else {
     pair_memo memo;
@@ -1410,7 +1578,49 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   }
   chunk_sums *chunks = s->chunks;
   const finish_ctx fc = {m, a, P, F, half_prev, 0.5 * dt, dt, rot, energies, g_norm};
-  if (par_particles) {
+  if (owner_mode) {
+    sd_dem_owned *o = &s->owned;
+    const int hist_on = a->hx != NULL;
+#pragma omp parallel num_threads(nthreads)
+    {
+      step_stats local;
+      stats_init(&local);
+      contact_block b;
+      for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
+        double t0 = wall_seconds();
+        pair_sink sink = {
+            F, NULL, NULL, 0.0, o->defer_q + o->defer_start[t], o->defer_h + 3 * o->defer_start[t],
+            0};
+        (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, block_fn,
+                          &b, &sink, &local);
+        o->defer_n[t] = sink.n_defer;
+        o->pair_seconds[t] = wall_seconds() - t0;
+      }
+#pragma omp critical
+      stats_merge(&st, &local);
+      /* every pair has been read: the shared springs can be written, and the
+       * rows the other thread reads can be prepared anew */
+#pragma omp barrier
+      for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
+        if (hist_on)
+          for (size_t k = 0; k < o->defer_n[t]; k++) {
+            size_t q = o->defer_q[o->defer_start[t] + k];
+            const double *h = o->defer_h + 3 * (o->defer_start[t] + k);
+            a->hx[q] = h[0];
+            a->hy[q] = h[1];
+            a->hz[q] = h[2];
+          }
+        /* the pair time is shared out over the chunks by their entries */
+        double per_entry = o->entries_of[t] > 0.0 ? o->pair_seconds[t] / o->entries_of[t] : 0.0;
+        for (size_t c = row_bounds[t]; c < row_bounds[t + 1]; c++) {
+          size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+          double t0 = wall_seconds();
+          finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
+          s->row_work[c] = wall_seconds() - t0 + per_entry * o->chunk_entries[c];
+        }
+      }
+    }
+  } else if (par_particles) {
 #pragma omp parallel num_threads(nthreads)
     {
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())

@@ -76,7 +76,34 @@ typedef struct sd_dem_arrays {
    * sd_dem_mark_coasting), NULL: none. Owned by the caller; the step may clear
    * an entry whose row met a wall after all (sd_dem_report.coast_breaks). */
   uint8_t *coast;
+  /* a number that changes whenever the pair list is rebuilt (0: unknown).
+   * With it, threaded Hertz steps give each thread the pairs of its own rows
+   * once per list (sd_dem_owned) instead of per-pair slots. */
+  uint64_t pairs_version;
 } sd_dem_arrays;
+
+/* Threaded Hertz steps without slots: thread t owns the rows of the row
+ * chunks [bounds[t], bounds[t + 1]) for the life of one pair list, computes
+ * every listed pair that touches them, in list order, and adds each result
+ * only into its own rows; a pair between two threads' rows is computed by
+ * both. So each row gets its terms in the one-thread order and nothing is
+ * summed afterwards. The tangential spring of a shared pair is read by both
+ * and written, after a barrier, by the owner of its i (from defer_*). */
+typedef struct sd_dem_owned {
+  uint64_t version;      /* the pair list these were made for (0: none) */
+  size_t n, np, threads; /* and its rows, pairs, threads */
+  size_t *bounds;        /* threads + 1, in row chunks */
+  size_t *start;         /* threads + 1: thread t's entries [start[t], start[t + 1]) */
+  uint64_t *entries;     /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
+  size_t *defer_start;   /* threads + 1: room for the springs thread t defers */
+  size_t *defer_n;       /* threads: springs deferred in this step */
+  size_t *defer_q;       /* pair of each deferred spring */
+  double *defer_h;       /* 3 per deferred spring */
+  double *chunk_entries; /* per row chunk: entries whose own row lies there */
+  double *pair_seconds;  /* threads: the last step's pair time per thread share */
+  double *entries_of;    /* threads: entries per thread share */
+  size_t cap_entries, cap_defer, cap_threads, cap_chunks;
+} sd_dem_owned;
 
 /* Doubles per particle of the kernel's scratch rows (packed row, force accumulators). */
 #define SD_DEM_ROW_DOUBLES 16
@@ -97,6 +124,7 @@ typedef struct sd_dem_scratch {
   size_t row_work_for, pair_work_for; /* the row and pair counts they were measured for */
   size_t cap_pairs, cap_particles, cap_pe, cap_fk, cap_chunks, cap_row_work, cap_pair_work,
       cap_bounds;
+  sd_dem_owned owned; /* threaded Hertz steps with a pairs_version */
   /* rows prepared for the next step (see sd_dem_arrays.continues) */
   int prepared;
   size_t prepared_n;

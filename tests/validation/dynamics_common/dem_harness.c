@@ -140,6 +140,7 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   sd_dem_arrays a;
   world_arrays(w, &a);
   a.continues = w->continuous && !w->rows_changed;
+  a.pairs_version = w->no_pairs_version ? 0 : (uint64_t)w->nb.builds;
   if (w->coast) {
     if (w->coast_cap < a.n) {
       w->coast_rows = realloc(w->coast_rows, a.n + 1);

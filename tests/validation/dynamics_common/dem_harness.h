@@ -21,7 +21,8 @@ typedef struct dem_world {
   /* 1: nothing outside world_step writes the particles between steps, so the
    * kernel may reuse the rows it prepared (sd_dem_arrays.continues) */
   int continuous;
-  int rows_changed; /* the last step removed particles */
+  int no_pairs_version; /* 1: the kernel is not told when the pair list changes (slot path) */
+  int rows_changed;     /* the last step removed particles */
   /* 1: free flight (sd_dem_mark_coasting after each neighbour build) */
   int coast;
   double coast_reach; /* m, 0: marks last until the rebuild only */

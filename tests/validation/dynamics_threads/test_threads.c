@@ -1,7 +1,10 @@
-/* The contact loop gives the same bits with one thread and with two: the
- * threaded loop computes each pair into its own slot and each thread sums the
- * slots of its own rows in list order, as the one-thread loop sums them; the
- * finishing pass adds the report's sums by fixed chunks of rows. And the same bits whether
+/* The contact loop gives the same bits with one thread and with two: each
+ * thread computes the pairs of its own rows in list order and adds only into
+ * them (sd_dem_owned: a pair shared by two threads is computed by both, its
+ * spring written after a barrier), or, without a pairs_version (and for the
+ * linear law), computes each pair into its own slot and sums the slots of its
+ * own rows in list order, as the one-thread loop sums them; the finishing
+ * pass adds the report's sums by fixed chunks of rows. And the same bits whether
  * a step prepares its own particle rows or reuses those the last step
  * prepared at its end (sd_dem_arrays.continues). A disordered, colliding
  * bed of 9216 grains (above the sizes at which the loops are threaded), with
@@ -12,7 +15,7 @@
 #include <slsdem/random.h>
 #include <string.h>
 
-static void run(int threads, int continuous, int law, size_t *n_out, double **state,
+static void run(int threads, int continuous, int law, int slots, size_t *n_out, double **state,
                 sd_dem_report *last) {
   const double r = 25e-6, a = 1.995 * r; /* 0.25 % overlaps on a lattice */
   const int nx = 24, nz = 16;
@@ -24,6 +27,7 @@ static void run(int threads, int continuous, int law, size_t *n_out, double **st
   world_prepare(&w);
   w.model.threads = threads;
   w.continuous = continuous;
+  w.no_pairs_version = slots;
   for (int k = 0; k < nz; k++)
     for (int j = 0; j < nx; j++)
       for (int i = 0; i < nx; i++)
@@ -52,9 +56,10 @@ static void run(int threads, int continuous, int law, size_t *n_out, double **st
       memcpy(*state + (size_t)(3 * f + c) * n, world_real(&w, names[f], c), n * sizeof(double));
   *n_out = n;
   *last = rep;
-  printf("law %d, %d thread(s), rows %s: %zu grains, %zu pairs listed, %lld contacts at the end\n",
-         law, threads, continuous ? "reused" : "prepared each step", n, w.pairs.set.n,
-         rep.contacts);
+  printf("law %d, %d thread(s)%s, rows %s: %zu grains, %zu pairs listed, %lld contacts at the "
+         "end\n",
+         law, threads, slots ? " with per-pair slots" : "",
+         continuous ? "reused" : "prepared each step", n, w.pairs.set.n, rep.contacts);
   world_free(&w);
 }
 
@@ -67,19 +72,24 @@ static int count_differences(const double *a, const double *b, size_t n) {
 
 int main(void) {
   for (int law = 0; law < 2; law++) {
-    size_t n1, n2, n3;
-    double *s1, *s2, *s3;
-    sd_dem_report r1, r2, r3;
-    run(1, 0, law, &n1, &s1, &r1);
-    run(2, 0, law, &n2, &s2, &r2);
-    run(1, 1, law, &n3, &s3, &r3);
-    CHECK(n1 == n2 && n1 == n3);
-    int d12 = count_differences(s1, s2, 12 * n1), d13 = count_differences(s1, s3, 12 * n1);
+    size_t n1, n2, n3, n4;
+    double *s1, *s2, *s3, *s4;
+    sd_dem_report r1, r2, r3, r4;
+    run(1, 0, law, 0, &n1, &s1, &r1);
+    run(2, 0, law, 0, &n2, &s2, &r2);
+    run(1, 1, law, 0, &n3, &s3, &r3);
+    run(2, 0, law, 1, &n4, &s4, &r4);
+    CHECK(n1 == n2 && n1 == n3 && n1 == n4);
+    int d12 = count_differences(s1, s2, 12 * n1), d13 = count_differences(s1, s3, 12 * n1),
+        d14 = count_differences(s1, s4, 12 * n1);
     printf("law %d: %d of %zu state values differ between 1 and 2 threads, %d between prepared "
-           "and reused rows\n",
-           law, d12, 12 * n1, d13);
+           "and reused rows, %d between 1 thread and 2 with per-pair slots\n",
+           law, d12, 12 * n1, d13, d14);
     CHECK(d12 == 0);
     CHECK(d13 == 0);
+    CHECK(d14 == 0);
+    /* a pair two threads share counts once */
+    CHECK(r1.contacts > 0 && r1.contacts == r2.contacts && r1.contacts == r4.contacts);
     /* the report's sums too: the finishing pass adds its chunks of rows in
      * chunk order, whatever the thread count */
     const double q1[] = {r1.kinetic,       r1.force_ratio,     r1.max_speed,
@@ -88,16 +98,21 @@ int main(void) {
                          r2.contact_speed, r2.max_overlap_rel, r2.approach_time};
     const double q3[] = {r3.kinetic,       r3.force_ratio,     r3.max_speed,
                          r3.contact_speed, r3.max_overlap_rel, r3.approach_time};
-    int e12 = count_differences(q1, q2, 6), e13 = count_differences(q1, q3, 6);
+    const double q4[] = {r4.kinetic,       r4.force_ratio,     r4.max_speed,
+                         r4.contact_speed, r4.max_overlap_rel, r4.approach_time};
+    int e12 = count_differences(q1, q2, 6), e13 = count_differences(q1, q3, 6),
+        e14 = count_differences(q1, q4, 6);
     printf("law %d: kinetic energy %.17g J, force ratio %.17g; %d of 6 report values differ "
            "between 1 and 2 threads, %d between prepared and reused rows\n",
            law, r1.kinetic, r1.force_ratio, e12, e13);
     CHECK(r1.kinetic > 0.0 && r1.force_ratio > 0.0);
     CHECK(e12 == 0);
     CHECK(e13 == 0);
+    CHECK(e14 == 0);
     free(s1);
     free(s2);
     free(s3);
+    free(s4);
   }
   return sd_test_finish("validation_dynamics_threads");
 }
