@@ -92,7 +92,6 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->defer_h);
   free(o->chunk_entries);
   free(o->pair_seconds);
-  free(o->entries_of);
   memset(s, 0, sizeof *s);
 }
 
@@ -716,6 +715,10 @@ static void add_pairs_to_rows(double *F, const slsdem_pair *pairs, const double 
  * time (contraction into fused multiply-adds is off in this file). */
 enum { CB = 64 };
 
+/* rows per chunk of the finishing pass (its sums are added by chunk: part of
+ * the report's bits), pairs per chunk of the threaded pair loop */
+enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
+
 typedef struct contact_block {
   int n;
   size_t q[CB], i[CB], j[CB];
@@ -967,7 +970,8 @@ static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3]
  * caller has zeroed nothing: pairs not in contact get zero slots here. */
 static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P,
                           const uint64_t *list, size_t q0, size_t q1, double dt_hist, int rot,
-                          contact_block_fn fn, contact_block *b, pair_sink *sink, step_stats *st) {
+                          contact_block_fn fn, contact_block *b, pair_sink *sink, step_stats *st,
+                          double *chunk_cost) {
   size_t skipped = 0;
   const int hist_on = a->hx != NULL;
   const uint8_t *coast = a->coast;
@@ -981,7 +985,10 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
-    if ((coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j])) {
+    int skip = (coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j]);
+    if (chunk_cost) /* for the threads' shares: a skip costs a quarter of a read */
+      chunk_cost[((side & 1u) ? i : j) / ROW_CHUNK] += skip ? 0.25 : 1.0;
+    if (skip) {
       if (!sink->F) {
         for (int c = 0; c < 9; c++)
           sink->pf[9 * q + c] = 0.0;
@@ -1136,9 +1143,6 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
 
 /* What pass 3 adds up over a chunk of rows: the report's sums, and the
  * statistics of the next step's rows it prepares. */
-/* rows per chunk of the finishing pass (its sums are added by chunk: part of
- * the report's bits), pairs per chunk of the threaded pair loop */
-enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
 
 /* This thread's number in the enclosing parallel region, and the region's
  * team size (0 and 1 outside one). The shares are made for the threads asked
@@ -1225,8 +1229,7 @@ static int room(void **p, size_t n, size_t size) {
  * nt contiguous ranges of row chunks of equal work as measured (row_work),
  * then each pair listed, in list order, for the thread of its i and for the
  * thread of its j. Returns 0 or SLSDEM_ERR_NOMEM. */
-static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, const double *row_work,
-                       size_t n_chunks, size_t nt) {
+static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunks, size_t nt) {
   sd_dem_owned *o = &s->owned;
   size_t n = a->n, np = a->n_pairs;
   if (o->version == a->pairs_version && o->n == n && o->np == np && o->threads == nt)
@@ -1237,8 +1240,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, const double *
         room((void **)&o->start, nt + 1, sizeof(size_t)) ||
         room((void **)&o->defer_start, nt + 1, sizeof(size_t)) ||
         room((void **)&o->defer_n, nt + 1, sizeof(size_t)) ||
-        room((void **)&o->pair_seconds, nt + 1, sizeof(double)) ||
-        room((void **)&o->entries_of, nt + 1, sizeof(double)))
+        room((void **)&o->pair_seconds, nt + 1, sizeof(double)))
       return SLSDEM_ERR_NOMEM;
     o->cap_threads = nt + 1;
   }
@@ -1246,8 +1248,12 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, const double *
     if (room((void **)&o->chunk_entries, n_chunks, sizeof(double)))
       return SLSDEM_ERR_NOMEM;
     o->cap_chunks = n_chunks;
+    o->n = 0;
   }
-  split_work(row_work, n_chunks, nt, o->bounds);
+  if (o->n != n) /* other rows: no measured pair work yet */
+    for (size_t c = 0; c < n_chunks; c++)
+      o->chunk_entries[c] = 1.0;
+  split_work(o->chunk_entries, n_chunks, nt, o->bounds);
   size_t *owner = malloc((n_chunks ? n_chunks : 1) * sizeof *owner);
   if (!owner)
     return SLSDEM_ERR_NOMEM;
@@ -1257,23 +1263,18 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, const double *
   /* counts: entries and deferred springs per thread */
   for (size_t t = 0; t <= nt; t++)
     o->start[t] = o->defer_start[t] = 0;
-  for (size_t c = 0; c < n_chunks; c++)
-    o->chunk_entries[c] = 0.0;
   for (size_t q = 0; q < np; q++) {
     size_t ci = (size_t)a->pairs[q].i / ROW_CHUNK, cj = (size_t)a->pairs[q].j / ROW_CHUNK;
     size_t ti = owner[ci], tj = owner[cj];
     o->start[ti + 1]++;
-    o->chunk_entries[ci] += 1.0;
     if (tj != ti) {
       o->start[tj + 1]++;
       o->defer_start[ti + 1]++;
-      o->chunk_entries[cj] += 1.0;
     }
   }
   for (size_t t = 0; t < nt; t++) {
     o->start[t + 1] += o->start[t];
     o->defer_start[t + 1] += o->defer_start[t];
-    o->entries_of[t] = (double)(o->start[t + 1] - o->start[t]);
   }
   int rc = 0;
   if (o->cap_entries < o->start[nt]) {
@@ -1476,9 +1477,11 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         (rc = work_table(&s->pair_work, &s->cap_pair_work, &s->pair_work_for, n_pchunks, np)) != 0)
       return rc;
     if (owner_mode) {
-      if ((rc = owned_lists(s, a, s->row_work, n_chunks, (size_t)nthreads)) != 0)
+      if ((rc = owned_lists(s, a, n_chunks, (size_t)nthreads)) != 0)
         return rc;
-      row_bounds = s->owned.bounds;
+      /* the pass after the pairs has its own shares: its work and the pairs'
+       * lie in different rows, and a barrier separates the two */
+      split_work(s->row_work, n_chunks, (size_t)nthreads, row_bounds);
     } else {
       split_work(s->row_work, n_chunks, (size_t)nthreads, row_bounds);
       split_work(s->pair_work, n_pchunks, (size_t)nthreads, pair_bounds);
@@ -1506,7 +1509,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
             size_t q0 = c * PAIR_CHUNK, q1 = q0 + PAIR_CHUNK < np ? q0 + PAIR_CHUNK : np;
             size_t read =
-                hertz_pairs(m, a, P, NULL, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local);
+                hertz_pairs(m, a, P, NULL, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local, NULL);
             s->pair_work[c] = (double)read + 0.25 * (double)(q1 - q0); /* a skip is not free */
           }
       } else {
@@ -1544,7 +1547,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   } else if (blocked) {
     contact_block b;
     pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
-    hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st);
+    hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL);
     pair_e = sink.energy;
   } else {
     pair_memo memo;
@@ -1591,10 +1594,20 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         pair_sink sink = {
             F, NULL, NULL, 0.0, o->defer_q + o->defer_start[t], o->defer_h + 3 * o->defer_start[t],
             0};
+        for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
+          o->chunk_entries[c] = 0.0;
         (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, block_fn,
-                          &b, &sink, &local);
+                          &b, &sink, &local, o->chunk_entries);
         o->defer_n[t] = sink.n_defer;
         o->pair_seconds[t] = wall_seconds() - t0;
+        /* the pair time shared out over the chunks by their pairs read (a
+         * skipped pair counts a quarter): the next lists' shares */
+        double cost = 0.0;
+        for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
+          cost += o->chunk_entries[c];
+        double per = cost > 0.0 ? o->pair_seconds[t] / cost : 0.0;
+        for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
+          o->chunk_entries[c] *= per;
       }
 #pragma omp critical
       stats_merge(&st, &local);
@@ -1610,13 +1623,11 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
             a->hy[q] = h[1];
             a->hz[q] = h[2];
           }
-        /* the pair time is shared out over the chunks by their entries */
-        double per_entry = o->entries_of[t] > 0.0 ? o->pair_seconds[t] / o->entries_of[t] : 0.0;
         for (size_t c = row_bounds[t]; c < row_bounds[t + 1]; c++) {
           size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
           double t0 = wall_seconds();
           finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
-          s->row_work[c] = wall_seconds() - t0 + per_entry * o->chunk_entries[c];
+          s->row_work[c] = wall_seconds() - t0; /* the next step's shares */
         }
       }
     }

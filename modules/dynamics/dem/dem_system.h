@@ -83,7 +83,8 @@ typedef struct sd_dem_arrays {
 } sd_dem_arrays;
 
 /* Threaded Hertz steps without slots: thread t owns the rows of the row
- * chunks [bounds[t], bounds[t + 1]) for the life of one pair list, computes
+ * chunks [bounds[t], bounds[t + 1]) for the life of one pair list (ranges of
+ * equal pair time as last measured), computes
  * every listed pair that touches them, in list order, and adds each result
  * only into its own rows; a pair between two threads' rows is computed by
  * both. So each row gets its terms in the one-thread order and nothing is
@@ -99,9 +100,8 @@ typedef struct sd_dem_owned {
   size_t *defer_n;       /* threads: springs deferred in this step */
   size_t *defer_q;       /* pair of each deferred spring */
   double *defer_h;       /* 3 per deferred spring */
-  double *chunk_entries; /* per row chunk: entries whose own row lies there */
+  double *chunk_entries; /* per row chunk: the last step's pair time (s), for the next lists */
   double *pair_seconds;  /* threads: the last step's pair time per thread share */
-  double *entries_of;    /* threads: entries per thread share */
   size_t cap_entries, cap_defer, cap_threads, cap_chunks;
 } sd_dem_owned;
 
