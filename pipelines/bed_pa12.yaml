@@ -5,7 +5,7 @@
 # thesis's restitution and friction are not stated: 0.5 and 0.5 here.
 # Cost: the contact step follows the collisions (step: adaptive); the pour
 # (0-20 ms) takes ~3.6e5 sub-steps and ~850 CPU-s here at dt_fraction 0.05
-# (~610 s on two threads), several times more at the default 0.01
+# (~560 s on two threads), several times more at the default 0.01
 # (docs/performance-dynamics.md, "End to end"). For a quick look:
 #   slsdem run pipelines/bed_pa12.yaml --set run.end_time=1.0e-3
 slsdem: 1
