@@ -90,7 +90,7 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->defer_n);
   free(o->defer_q);
   free(o->defer_h);
-  free(o->chunk_entries);
+  free(o->chunk_pair_seconds);
   free(o->pair_seconds);
   memset(s, 0, sizeof *s);
 }
@@ -1141,9 +1141,6 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
   return acc;
 }
 
-/* What pass 3 adds up over a chunk of rows: the report's sums, and the
- * statistics of the next step's rows it prepares. */
-
 /* This thread's number in the enclosing parallel region, and the region's
  * team size (0 and 1 outside one). The shares are made for the threads asked
  * for; a runtime may grant fewer, so each thread takes the shares id,
@@ -1205,6 +1202,11 @@ static void split_work(const double *work, size_t nc, size_t nt, size_t *bounds)
   bounds[nt] = nc;
 }
 
+/* The end of row chunk c of n rows. */
+static inline size_t chunk_end(size_t c, size_t n) {
+  return (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+}
+
 /* Seconds on a clock shared by the threads (for their shares only: the
  * results never depend on it). */
 static inline double wall_seconds(void) {
@@ -1226,9 +1228,9 @@ static int room(void **p, size_t n, size_t size) {
 
 /* The threads' own rows and pairs for this pair list (sd_dem_owned), made
  * when the list, the rows or the thread count changed: the rows split into
- * nt contiguous ranges of row chunks of equal work as measured (row_work),
- * then each pair listed, in list order, for the thread of its i and for the
- * thread of its j. Returns 0 or SLSDEM_ERR_NOMEM. */
+ * nt contiguous ranges of row chunks of equal pair time as last measured
+ * (chunk_pair_seconds), then each pair listed, in list order, for the thread
+ * of its i and for the thread of its j. Returns 0 or SLSDEM_ERR_NOMEM. */
 static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunks, size_t nt) {
   sd_dem_owned *o = &s->owned;
   size_t n = a->n, np = a->n_pairs;
@@ -1245,15 +1247,15 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunk
     o->cap_threads = nt + 1;
   }
   if (o->cap_chunks < n_chunks) {
-    if (room((void **)&o->chunk_entries, n_chunks, sizeof(double)))
+    if (room((void **)&o->chunk_pair_seconds, n_chunks, sizeof(double)))
       return SLSDEM_ERR_NOMEM;
     o->cap_chunks = n_chunks;
     o->n = 0;
   }
   if (o->n != n) /* other rows: no measured pair work yet */
     for (size_t c = 0; c < n_chunks; c++)
-      o->chunk_entries[c] = 1.0;
-  split_work(o->chunk_entries, n_chunks, nt, o->bounds);
+      o->chunk_pair_seconds[c] = 1.0;
+  split_work(o->chunk_pair_seconds, n_chunks, nt, o->bounds);
   size_t *owner = malloc((n_chunks ? n_chunks : 1) * sizeof *owner);
   if (!owner)
     return SLSDEM_ERR_NOMEM;
@@ -1314,6 +1316,8 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunk
   return 0;
 }
 
+/* What pass 3 adds up over a chunk of rows: the report's sums, and the
+ * statistics of the next step's rows it prepares. */
 typedef struct chunk_sums chunk_sums;
 struct chunk_sums {
   pass_sums sum;
@@ -1489,8 +1493,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   }
 
   /* 2. pair forces, summed in list order after the walls (deterministic and
-   * independent of the thread count: parallel runs fill per-pair slots and
-   * sum them in the same order) */
+   * independent of the thread count: threads either add only into their own
+   * rows, visiting their pairs in list order (owner mode, with pass 3), or
+   * fill per-pair slots and sum them in the same order) */
   double pair_e = 0.0;
   const contact_block_fn block_fn = blocked ? contact_block_select() : NULL;
   if (owner_mode) {
@@ -1595,19 +1600,19 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
             F, NULL, NULL, 0.0, o->defer_q + o->defer_start[t], o->defer_h + 3 * o->defer_start[t],
             0};
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          o->chunk_entries[c] = 0.0;
+          o->chunk_pair_seconds[c] = 0.0;
         (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, block_fn,
-                          &b, &sink, &local, o->chunk_entries);
+                          &b, &sink, &local, o->chunk_pair_seconds);
         o->defer_n[t] = sink.n_defer;
         o->pair_seconds[t] = wall_seconds() - t0;
         /* the pair time shared out over the chunks by their pairs read (a
          * skipped pair counts a quarter): the next lists' shares */
         double cost = 0.0;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          cost += o->chunk_entries[c];
+          cost += o->chunk_pair_seconds[c];
         double per = cost > 0.0 ? o->pair_seconds[t] / cost : 0.0;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          o->chunk_entries[c] *= per;
+          o->chunk_pair_seconds[c] *= per;
       }
 #pragma omp critical
       stats_merge(&st, &local);
@@ -1624,7 +1629,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
             a->hz[q] = h[2];
           }
         for (size_t c = row_bounds[t]; c < row_bounds[t + 1]; c++) {
-          size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+          size_t r1 = chunk_end(c, n);
           double t0 = wall_seconds();
           finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
           s->row_work[c] = wall_seconds() - t0; /* the next step's shares */
@@ -1636,7 +1641,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     {
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
         for (size_t c = row_bounds[t]; c < row_bounds[t + 1]; c++) {
-          size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+          size_t r1 = chunk_end(c, n);
           finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
           /* the next step's shares: a row in contact costs about three coasting
            * or frozen ones */
@@ -1647,7 +1652,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     }
   } else
     for (size_t c = 0; c < n_chunks; c++) {
-      size_t r1 = (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
+      size_t r1 = chunk_end(c, n);
       finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
     }
   chunk_sums all;

@@ -91,17 +91,17 @@ typedef struct sd_dem_arrays {
  * summed afterwards. The tangential spring of a shared pair is read by both
  * and written, after a barrier, by the owner of its i (from defer_*). */
 typedef struct sd_dem_owned {
-  uint64_t version;      /* the pair list these were made for (0: none) */
-  size_t n, np, threads; /* and its rows, pairs, threads */
-  size_t *bounds;        /* threads + 1, in row chunks */
-  size_t *start;         /* threads + 1: thread t's entries [start[t], start[t + 1]) */
-  uint64_t *entries;     /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
-  size_t *defer_start;   /* threads + 1: room for the springs thread t defers */
-  size_t *defer_n;       /* threads: springs deferred in this step */
-  size_t *defer_q;       /* pair of each deferred spring */
-  double *defer_h;       /* 3 per deferred spring */
-  double *chunk_entries; /* per row chunk: the last step's pair time (s), for the next lists */
-  double *pair_seconds;  /* threads: the last step's pair time per thread share */
+  uint64_t version;           /* the pair list these were made for (0: none) */
+  size_t n, np, threads;      /* and its rows, pairs, threads */
+  size_t *bounds;             /* threads + 1, in row chunks */
+  size_t *start;              /* threads + 1: thread t's entries [start[t], start[t + 1]) */
+  uint64_t *entries;          /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
+  size_t *defer_start;        /* threads + 1: room for the springs thread t defers */
+  size_t *defer_n;            /* threads: springs deferred in this step */
+  size_t *defer_q;            /* pair of each deferred spring */
+  double *defer_h;            /* 3 per deferred spring */
+  double *chunk_pair_seconds; /* per row chunk: the last step's pair time (s), for the next lists */
+  double *pair_seconds;       /* threads: the last step's pair time per thread share */
   size_t cap_entries, cap_defer, cap_threads, cap_chunks;
 } sd_dem_owned;
 
