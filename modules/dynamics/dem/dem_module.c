@@ -7,6 +7,7 @@
  */
 #include "contact.h"
 #include "dem_system.h"
+#include "step_census.h"
 
 #include <math.h>
 #include <slsdem/slsdem.h>
@@ -59,6 +60,10 @@ typedef struct dem_module {
   double coast_moved;    /* m: bound on any grain's travel since the marking */
   double coasting_steps; /* sum over steps of the rows moved in free flight */
   double coast_breaks;
+  /* step census (diagnostic, step_census.h): every census_interval steps, 0: off;
+   * sums since the start or restart of the run (not checkpointed) */
+  int64_t census_interval;
+  sd_dem_census census;
 } dem_module;
 
 static const slsdem_param_spec dem_params[] = {
@@ -134,6 +139,11 @@ static const slsdem_param_spec dem_params[] = {
      "the next rebuild (the same bits)"},
     {"freeze_interval", SLSDEM_PARAM_INT, "1000", 1, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
      "steps between re-evaluations of the frozen set"},
+    {"census_interval", SLSDEM_PARAM_INT, "0", 0, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
+     "diagnostic: every this many steps, the step each moving grain would need on its own "
+     "(the adaptive rule on its contacts, closing pairs, walls and travel); the metrics "
+     "census_gain_blocks and census_gain_ideal give the most a multi-rate integrator could "
+     "save over the one global step (the run itself is unchanged); 0: off"},
 };
 
 static const slsdem_param_spec dem_material_props[] = {
@@ -217,6 +227,7 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->coast = host->param_bool(ctx, "coast") && SLSDEM_HOST_HAS(host, neighbour_builds);
   m->coast_builds = -1;
   m->coast_reach = host->param_real(ctx, "coast_reach");
+  m->census_interval = host->param_int(ctx, "census_interval");
   md->blade = host->param_bool(ctx, "blade");
   md->blade_v = host->param_real(ctx, "blade_speed");
   md->blade_z = host->param_real(ctx, "blade_height");
@@ -491,6 +502,16 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
                  "check the materials; lower dt_fraction");
     return SLSDEM_ERR_NUMERIC;
   }
+  if (m->census_interval > 0 && m->steps % m->census_interval == 0) {
+    refresh_radii(m, &a);
+    rc = sd_dem_step_census(&m->model, &a, m->rmin, m->fraction_collision,
+                            m->rayleigh_given ? m->fraction_rayleigh : INFINITY,
+                            m->displacement * m->rmin_all, step->dt, &m->census);
+    if (rc) {
+      host->report(ctx, rc, "out of memory in the step census", NULL, NULL);
+      return rc;
+    }
+  }
   /* after the step: the forces are those of the present positions */
   if (a.frozen && ++m->steps_since_freeze >= m->freeze_interval) {
     double dmin = INFINITY;
@@ -646,6 +667,13 @@ static int dem_finish(void *self, const slsdem_host *host) {
   host->metric_set(ctx, "settled_count", (double)m->settled_count, "1");
   if (m->model.blade)
     host->metric_set(ctx, "blade_x", m->model.blade_x, "m");
+  const sd_dem_census *c = &m->census;
+  if (c->samples > 0.0 && c->blocks > 0.0) {
+    host->metric_set(ctx, "census_samples", c->samples, "1");
+    host->metric_set(ctx, "census_gain_blocks", c->moving / c->blocks, "1");
+    host->metric_set(ctx, "census_gain_ideal", c->moving / c->ideal, "1");
+    host->metric_set(ctx, "census_level0_fraction", c->level0 / c->moving, "1");
+  }
   return SLSDEM_OK;
 }
 

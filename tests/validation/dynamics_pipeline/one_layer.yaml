@@ -14,5 +14,6 @@ process:
     - {time: 2.0e-4, thickness: 100.0e-6, material: pa12}
 modules:
   dynamics.deposit: {distribution: normal, diameter: 50.0e-6, sigma: 5.0e-6}
-  dynamics.dem: {impact_speed: 0.2}
+  # census_interval: the step census (a diagnostic; it changes nothing in the run)
+  dynamics.dem: {impact_speed: 0.2, census_interval: 20}
 run: {end_time: 4.0e-4, dt_max: 1.0e-4}
