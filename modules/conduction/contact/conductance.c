@@ -34,9 +34,11 @@ double cc_contact_radius_hertz(double r_i, double r_j, double d) {
 double cc_h_contact_radius(double k_c, double a) { return 2.0 * k_c * (a > 0.0 ? a : 0.0); }
 
 double cc_h_neck_thesis(double k_c, double r_neck, double d12) {
-  if (r_neck <= 0.0 || d12 <= 0.0)
+  if (r_neck <= 0.0 || d12 < 0.0)
     return 0.0;
-  return CC_PI * k_c * r_neck * r_neck / d12;
+  /* the centres meet at full coalescence (d_12 -> 0): the path is taken no
+   * shorter than the neck is wide (conductance.h) */
+  return CC_PI * k_c * r_neck * r_neck / fmax(d12, r_neck);
 }
 
 double cc_h_gas_bath(double k_gas, double r, double a) {

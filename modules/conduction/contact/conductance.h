@@ -19,7 +19,15 @@ double cc_contact_radius_hertz(double r_i, double r_j, double d);
 /* contact_radius (Batchelor-O'Brien, Vargas-McCarthy): H = 2 k_c a. */
 double cc_h_contact_radius(double k_c, double a);
 
-/* Sintered neck (III-5.93): H = pi k_c r_neck^2 / d_12, d_12 the centre distance. */
+/* Sintered neck (III-5.93): H = pi k_c r_neck^2 / max(d_12, r_neck), d_12 the
+ * centre distance. The thesis divides by d_12 alone, which diverges as the
+ * sintering approach brings the centres together (d_12 = 2 a cos(theta) -> 0
+ * at full coalescence): two merged grains are one body, and a conductance of
+ * ~1e12 W/K between them stalled the implicit solve (a residual that no
+ * smaller step reduced). The floor binds only once d_12 < r_neck (theta above
+ * ~60 degrees for equal spheres), where the pair is nearly one sphere; it
+ * caps H at pi k_c r_neck, of the order of the constriction conductance
+ * 2 k_c r_neck of the same neck. */
 double cc_h_neck_thesis(double k_c, double r_neck, double d12);
 
 /* Gas exchange of one particle with the interstitial gas at T_gas (III-4.9,

@@ -51,6 +51,29 @@ int main(void) {
   CHECK(cc_contact_radius_geometric(r, 0.1 * r, 0.5 * r) == 0.1 * r);
   CHECK_REL(cc_h_contact_radius(k, 2e-6), 2 * k * 2e-6, 1e-15);
   CHECK_REL(cc_h_neck_thesis(k, 5e-6, 2 * r), CC_PI * k * 25e-12 / (2 * r), 1e-15);
+  {
+    /* full coalescence: the centres meet (d_12 -> 0) and the thesis's
+     * pi k a^2 / d_12 diverges; the path is floored at the neck radius a, so
+     * H is pi k a there, continuous at d_12 = a and the thesis's above it */
+    double neck = cbrt(2.0) * r; /* Pokluda's end state */
+    CHECK_REL(cc_h_neck_thesis(k, neck, 0.0), CC_PI * k * neck, 1e-15);
+    CHECK_REL(cc_h_neck_thesis(k, neck, 1.0842e-19), CC_PI * k * neck, 1e-15);
+    CHECK_REL(cc_h_neck_thesis(k, neck, neck), CC_PI * k * neck, 1e-15);
+    CHECK_REL(cc_h_neck_thesis(k, neck, 1.5 * neck), CC_PI * k * neck / 1.5, 1e-15);
+    /* Pokluda geometry, d_12 = 2 a cos(theta) with the neck a sin(theta):
+     * the floor binds from tan(theta) = 2, theta = 63.4 degrees, only */
+    double a0 = r;
+    for (double deg = 5.0; deg < 90.0; deg += 5.0) {
+      double th = deg * CC_PI / 180.0;
+      double a = a0 * cbrt(4.0 / ((1.0 + cos(th)) * (1.0 + cos(th)) * (2.0 - cos(th))));
+      double x = a * sin(th), d12 = 2.0 * a * cos(th);
+      double thesis = CC_PI * k * x * x / d12;
+      if (deg < 63.4)
+        CHECK_REL(cc_h_neck_thesis(k, x, d12), thesis, 1e-15);
+      else
+        CHECK(cc_h_neck_thesis(k, x, d12) < thesis && isfinite(cc_h_neck_thesis(k, x, d12)));
+    }
+  }
   /* gap conductance: the closed form equals its integral */
   double kg = 0.026, lam = 6.8e-8;
   double prev = INFINITY;
