@@ -672,7 +672,13 @@ static int dem_finish(void *self, const slsdem_host *host) {
     host->metric_set(ctx, "census_samples", c->samples, "1");
     host->metric_set(ctx, "census_gain_blocks", c->moving / c->blocks, "1");
     host->metric_set(ctx, "census_gain_ideal", c->moving / c->ideal, "1");
+    if (c->blocks_full > 0.0)
+      host->metric_set(ctx, "census_gain_blocks_full", c->moving_full / c->blocks_full, "1");
     host->metric_set(ctx, "census_level0_fraction", c->level0 / c->moving, "1");
+    host->metric_set(ctx, "census_set_by_contact", c->by_contact / c->moving, "1");
+    host->metric_set(ctx, "census_set_by_closing", c->by_closing / c->moving, "1");
+    host->metric_set(ctx, "census_set_by_travel", c->by_travel / c->moving, "1");
+    host->metric_set(ctx, "census_set_by_fall", c->by_fall / c->moving, "1");
   }
   return SLSDEM_OK;
 }

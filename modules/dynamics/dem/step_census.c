@@ -23,6 +23,16 @@ static double closing_need(const census_rule *r, double gap, double v_a) {
   return fmax(0.5 * gap / v_a, sd_dem_stable_dt_for(r->m, r->rmin, v_a, r->fc, r->fr));
 }
 
+enum { BY_FALL, BY_TRAVEL, BY_CONTACT, BY_CLOSING, BY_NONE };
+
+static inline void bind_need(double *need, unsigned char *rule_of, size_t i, double t,
+                             unsigned char rule) {
+  if (t < need[i]) {
+    need[i] = t;
+    rule_of[i] = rule;
+  }
+}
+
 /* Normal elastic energy of a Hertz contact of overlap delta. */
 static double hertz_energy(double e_star, double r_star, double delta) {
   return 0.4 * sd_dem_hertz_stiffness(e_star, r_star) * delta * delta * sqrt(delta);
@@ -33,8 +43,12 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
                        sd_dem_census *c) {
   const size_t n = a->n;
   double *need = malloc((n ? n : 1) * sizeof *need);
-  if (!need)
+  unsigned char *rule_of = malloc(n ? n : 1); /* which bound set need[i] */
+  if (!need || !rule_of) {
+    free(need);
+    free(rule_of);
     return SLSDEM_ERR_NOMEM;
+  }
   const census_rule rule = {m, rmin, fraction_collision, fraction_rayleigh};
   const int hertz = m->law == SD_DEM_HERTZ;
   double g = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
@@ -42,7 +56,9 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
   double fall = g > 0.0 ? sqrt(2.0 * reach / g) : INFINITY;
   for (size_t i = 0; i < n; i++) {
     double v = sqrt(a->vx[i] * a->vx[i] + a->vy[i] * a->vy[i] + a->vz[i] * a->vz[i]);
-    need[i] = fmin(fall, v > 0.0 ? reach / v : INFINITY);
+    double travel = v > 0.0 ? reach / v : INFINITY;
+    need[i] = fmin(fall, travel);
+    rule_of[i] = travel < fall ? BY_TRAVEL : isfinite(fall) ? BY_FALL : BY_NONE;
     for (int ax = 0; ax < 3; ax++) {
       if (!m->wall[ax])
         continue;
@@ -57,9 +73,9 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
             double mass = sd_dem_mass(m, a->r[i], a->mat[i]);
             v2 += 2.0 * hertz_energy(m->wall_coef[a->mat[i]].e_star, a->r[i], -gap) / mass;
           }
-          need[i] = fmin(need[i], contact_need(&rule, sqrt(v2)));
+          bind_need(need, rule_of, i, contact_need(&rule, sqrt(v2)), BY_CONTACT);
         } else if (towards > 0.0) {
-          need[i] = fmin(need[i], closing_need(&rule, gap, towards));
+          bind_need(need, rule_of, i, closing_need(&rule, gap, towards), BY_CLOSING);
         }
       }
     }
@@ -82,6 +98,7 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
                        (a->vz[j] - a->vz[i]) * d[2]) /
                      dist;
     double t;
+    unsigned char why = dist < rs ? BY_CONTACT : BY_CLOSING;
     if (dist < rs) {
       double v2 = closing * closing;
       if (hertz) {
@@ -96,10 +113,11 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
     } else {
       continue;
     }
-    need[i] = fmin(need[i], t);
-    need[j] = fmin(need[j], t);
+    bind_need(need, rule_of, i, t, why);
+    bind_need(need, rule_of, j, t, why);
   }
-  double moving = 0.0, blocks = 0.0, ideal = 0.0, level0 = 0.0;
+  double moving = 0.0, blocks = 0.0, ideal = 0.0, level0 = 0.0, by[5] = {0, 0, 0, 0, 0};
+  double moving_full = 0.0, blocks_full = 0.0;
   for (size_t i = 0; i < n; i++) {
     if (a->frozen && a->frozen[i])
       continue;
@@ -111,14 +129,27 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
       k++;
     }
     blocks += ldexp(1.0, -k);
+    if (!(a->coast && a->coast[i])) {
+      moving_full += 1.0;
+      blocks_full += ldexp(1.0, -k);
+    }
     ideal += fmin(1.0, dt / need[i]);
     level0 += k == 0;
+    by[rule_of[i]] += 1.0;
   }
   free(need);
+  free(rule_of);
   c->moving += moving;
   c->blocks += blocks;
   c->ideal += ideal;
   c->level0 += level0;
+  c->moving_full += moving_full;
+  c->blocks_full += blocks_full;
+  c->by_contact += by[BY_CONTACT];
+  c->by_closing += by[BY_CLOSING];
+  c->by_travel += by[BY_TRAVEL];
+  c->by_fall += by[BY_FALL];
+  c->unbound += by[BY_NONE];
   c->samples += 1.0;
   return 0;
 }

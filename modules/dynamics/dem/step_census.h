@@ -20,6 +20,13 @@ typedef struct sd_dem_census {
                     dt 2^k_i <= need_i: the grain-steps of a block scheme, per global step */
   double ideal;  /* sum of min(1, dt / need_i): per-grain steps of exactly their need */
   double level0; /* grains with need_i < 2 dt: the global step binds them */
+  /* the same two sums over the grains not in free flight (a->coast), which
+   * pay the full pass: what a block scheme could save of that cost */
+  double moving_full, blocks_full;
+  /* grains whose own need is set by: a contact, a closing pair or wall, their
+   * travel (reach / |v|), the fall from rest (sqrt(2 reach / |g|)); none
+   * (at rest, no gravity, nothing near: need infinite, top level) */
+  double by_contact, by_closing, by_travel, by_fall, unbound;
   double samples;
 } sd_dem_census;
 

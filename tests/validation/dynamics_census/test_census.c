@@ -88,6 +88,18 @@ int main(void) {
     CHECK_REL(c.blocks, 2.0 + 8.0 * top, 1e-12);
     CHECK_REL(c.ideal, 2.0, 1e-12);
     CHECK_NEAR(c.level0, 2.0, 0.0);
+    CHECK_NEAR(c.by_closing, 2.0, 0.0);
+    CHECK_NEAR(c.unbound, 8.0, 0.0);
+    CHECK_NEAR(c.by_contact + c.by_travel + c.by_fall, 0.0, 0.0);
+    CHECK_NEAR(c.moving_full, 10.0, 0.0); /* no free-flight marks */
+    CHECK_REL(c.blocks_full, c.blocks, 1e-15);
+    /* the grains at rest marked as in free flight: only the pair pays full */
+    uint8_t marks[10] = {0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
+    s.a.coast = marks;
+    c = census(&s, need);
+    CHECK_NEAR(c.moving_full, 2.0, 0.0);
+    CHECK_REL(c.blocks_full, 2.0, 1e-12);
+    s.a.coast = NULL;
     /* a global step a bit shorter than the need: the pair moves up no level */
     c = census(&s, 0.6 * need);
     CHECK_REL(c.blocks, 2.0 + 8.0 * top, 1e-12);
@@ -106,6 +118,7 @@ int main(void) {
     CHECK_REL(c.blocks, 2.0 * 0.5 + 8.0 * top, 1e-12);
     CHECK_REL(c.ideal, 2.0 / 3.0, 1e-12);
     CHECK_NEAR(c.level0, 0.0, 0.0);
+    CHECK_NEAR(c.by_contact, 2.0, 0.0);
     /* samples add up */
     sd_dem_census two = c;
     CHECK(sd_dem_step_census(&s.w.model, &s.a, s.rmin, FC, INFINITY, reach, need / 3.0, &two) == 0);
@@ -136,6 +149,7 @@ int main(void) {
     sd_dem_census c = census(&s, need / 5.0); /* level 2: 4 dt <= need < 8 dt */
     CHECK_REL(c.blocks, 2.0 * 0.25, 1e-12);
     CHECK_REL(c.ideal, 2.0 / 5.0, 1e-12);
+    CHECK_NEAR(c.by_fall, 2.0, 0.0);
     world_free(&s.w);
   }
   {
