@@ -6,8 +6,8 @@
 # (P/(2wv) = 1.5e5 J/m^2 against rho (c dT + L) h ~ 6e5 J/m^2; docs/errata.md),
 # and a run with --set process.laser.w=6.5e-4 melts nothing (peak 785 K). Enthalpy phase change at
 # T_m = 1475 K with the solid/liquid capacities and conductivities of
-# materials/ni_alloy.yaml; viscous (Frenkel/Pokluda) neck growth, without the
-# approach of the particles (see the module's comment below). The melt track (grains molten
+# materials/ni_alloy.yaml; viscous (Frenkel/Pokluda) neck growth with the
+# approach of the particles (III-7.9). The melt track (grains molten
 # at the end of the scan's passage: criterion ever_molten) is measured by
 # diagnostics.melt_track in bins of one grain: width profile, mean width and the
 # number of break-ups.
@@ -15,8 +15,10 @@
 #     --vary process.laser.path[0].speed=0.15,0.25,0.65 --set run.end_time=0.05 --table ni_speed.csv
 #   powers at 0.25 m/s: slsdem sweep pipelines/ni_balling.yaml \
 #     --vary process.laser.path[0].power=20,50,80 --table ni_power.csv
-# No dynamics.dem and no approach: grains do not move, so there are no "balls",
-# only the molten track and its necks.
+# No dynamics.dem: grains move only by the sintering approach, which pulls each
+# chain of molten grains together into clusters with gaps between them (the
+# break-ups of diagnostics.melt_track; docs/scenes.md).
+#   without the approach (a continuous track): --set modules.sintering.viscous.approach=false
 slsdem: 1
 description: Ni-alloy balling, melt-track width and break-ups (thesis IV-4.1)
 scene:
@@ -36,11 +38,7 @@ process:
 modules:
   radiation.surface_gaussian: {reflectivity: 0.0}
   conduction.contact: {integrator: implicit, phase_change: enthalpy, convection_coefficient: 15.0}
-  # approach: false — with the particles moving together along the centre lines the
-  # implicit conduction's Newton iteration does not converge at the first molten
-  # grains (~1 ms, six retries down to dt ~ 1e-8 s) on the current modules; necks
-  # still grow and feed the conductance, but the grains do not move.
-  sintering.viscous: {approach: false}
+  sintering.viscous: {approach: true}
   diagnostics.melt_track: {criterion: ever_molten, trim: 1.0e-3, bin: 1.3e-4}
   diagnostics.energy_density: {}
 run: {end_time: 3.5e-2, dt_max: 5.0e-4}

@@ -32,6 +32,8 @@ run multilayer_pa12_layers diagnostics.probes.c2.grain_id --set run.end_time=1.0
   --set 'process.layers[2].time=3' --set 'process.layers[3].time=4'
 run dupin_pa12_sheet sintering.density.relative_density --set run.end_time=2.0e-3
 run peek_energy_density sintering.density.relative_density --set run.end_time=3.0e-4
-run ni_balling diagnostics.energy_density.ED --set run.end_time=3.0e-4
+# past 1 ms: the first molten chains coalesce fully and their centres meet (the
+# neck conductance once diverged there and the implicit solve failed)
+run ni_balling sintering.viscous.internal_steps --set run.end_time=1.5e-3
 run letter_d diagnostics.shape.jaccard --set run.end_time=5.0e-4
 exit $fail
