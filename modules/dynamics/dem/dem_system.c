@@ -979,6 +979,12 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
   pair_memo memo;
   memo_init(&memo);
   b->n = 0;
+  /* the cost of the current row chunk, kept in a register: an add to memory
+   * per pair made each pair wait for the last one's store (a quarter of the
+   * samples of a coasting pour on two threads). Sums of quarters are exact,
+   * so the totals do not depend on the grouping. */
+  size_t cost_chunk = SIZE_MAX;
+  double cost_sum = 0.0;
   for (size_t e = q0; e < q1; e++) {
     size_t q = list ? (size_t)(list[e] >> 2) : e;
     unsigned side = list ? (unsigned)(list[e] & 3u) : 3u;
@@ -986,8 +992,16 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
     int skip = (coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j]);
-    if (chunk_cost) /* for the threads' shares: a skip costs a quarter of a read */
-      chunk_cost[((side & 1u) ? i : j) / ROW_CHUNK] += skip ? 0.25 : 1.0;
+    if (chunk_cost) { /* for the threads' shares: a skip costs a quarter of a read */
+      size_t c = ((side & 1u) ? i : j) / ROW_CHUNK;
+      if (c != cost_chunk) {
+        if (cost_chunk != SIZE_MAX)
+          chunk_cost[cost_chunk] += cost_sum;
+        cost_chunk = c;
+        cost_sum = 0.0;
+      }
+      cost_sum += skip ? 0.25 : 1.0;
+    }
     if (skip) {
       if (!sink->F) {
         for (int c = 0; c < 9; c++)
@@ -1047,6 +1061,8 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
   }
   block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
+  if (chunk_cost && cost_chunk != SIZE_MAX)
+    chunk_cost[cost_chunk] += cost_sum;
   return q1 - q0 - skipped; /* the pairs whose rows were read */
 }
 
