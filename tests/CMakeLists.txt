@@ -18,6 +18,17 @@ function(slsdem_add_test name)
     LABELS "${ARG_LABELS}")
 endfunction()
 
+# The dynamics.dem kernel and the harness that drives it without the module
+# runtime, for the kernel tests (tests/validation/dynamics_*), and OpenMP for
+# those that run it threaded.
+set(SLSDEM_DEM_KERNEL ${CMAKE_SOURCE_DIR}/tests/validation/dynamics_common/dem_harness.c
+    ${CMAKE_SOURCE_DIR}/modules/dynamics/dem/contact.c
+    ${CMAKE_SOURCE_DIR}/modules/dynamics/dem/dem_system.c)
+set(SLSDEM_OPENMP_LIBS)
+if(OpenMP_C_FOUND)
+  set(SLSDEM_OPENMP_LIBS OpenMP::OpenMP_C)
+endif()
+
 file(GLOB_RECURSE SLSDEM_TEST_CMAKES ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 list(SORT SLSDEM_TEST_CMAKES)
 foreach(f ${SLSDEM_TEST_CMAKES})

@@ -368,9 +368,8 @@ static double adaptive_dt(const dem_module *m) {
    * step resolves the impact it leads to. The gaps were measured at the start
    * of the last step: that step's drift has closed them by last_dt since. */
   if (r->approach_speed > 0.0) {
-    double closing = fmax(0.0, r->approach_time - m->last_dt);
-    dt =
-        fmin(dt, fmax(0.5 * closing, sd_dem_stable_dt_for(md, m->rmin, r->approach_speed, fc, fr)));
+    dt = fmin(dt, sd_dem_closing_dt(md, m->rmin, r->approach_time - m->last_dt, r->approach_speed,
+                                    fc, fr));
   }
   if (md->blade && md->blade_v > 0.0)
     dt = fmin(dt, sd_dem_stable_dt_for(md, m->rmin, md->blade_v, fc, fr));

@@ -284,16 +284,6 @@ static inline double row_separation(const sd_dem_model *m, const double *pi, con
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
-/* Minimum-image vector from row i to row j in the particle fields; returns
- * its squared length (the passes outside the step, which have no packed rows). */
-static inline double field_separation(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
-                                      size_t j, double d[3]) {
-  d[0] = slsdem_min_image(a->x[j] - a->x[i], m->length[0], m->periodic[0]);
-  d[1] = slsdem_min_image(a->y[j] - a->y[i], m->length[1], m->periodic[1]);
-  d[2] = slsdem_min_image(a->z[j] - a->z[i], m->length[2], m->periodic[2]);
-  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-}
-
 /* The constants of the pair of packed rows pi, pj, recomputed only when its
  * radii or materials differ from the last pair's. */
 static inline const contact_consts *memo_consts(const sd_dem_model *m, pair_memo *memo,
@@ -1738,7 +1728,7 @@ size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin
     if (!(coast[i] | coast[j]))
       continue;
     double d[3];
-    double d2 = field_separation(m, a, i, j, d), rs = a->r[i] + a->r[j];
+    double d2 = sd_dem_field_separation(m, a, i, j, d), rs = a->r[i] + a->r[j];
     if (d2 > (rs + 2.0 * lim) * (rs + 2.0 * lim))
       continue;
     double closing =
@@ -1820,6 +1810,12 @@ double sd_dem_stable_dt_for(const sd_dem_model *m, const double *rmin_of, double
   return best;
 }
 
+double sd_dem_closing_dt(const sd_dem_model *m, const double *rmin_of, double time_to_contact,
+                         double v_closing, double fraction_collision, double fraction_rayleigh) {
+  return fmax(0.5 * fmax(0.0, time_to_contact),
+              sd_dem_stable_dt_for(m, rmin_of, v_closing, fraction_collision, fraction_rayleigh));
+}
+
 double sd_dem_stable_dt(const sd_dem_model *m, const sd_dem_arrays *a, double v_impact,
                         double fraction_collision, double fraction_rayleigh) {
   double rmin[64];
@@ -1834,7 +1830,7 @@ double sd_dem_max_overlap(const sd_dem_model *m, const sd_dem_arrays *a) {
   for (size_t q = 0; q < a->n_pairs; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
     double sep[3];
-    double d = sqrt(field_separation(m, a, i, j, sep)), rs = a->r[i] + a->r[j];
+    double d = sqrt(sd_dem_field_separation(m, a, i, j, sep)), rs = a->r[i] + a->r[j];
     if (d < rs)
       worst = fmax(worst, (rs - d) / fmin(a->r[i], a->r[j]));
   }
@@ -1885,7 +1881,7 @@ static uint8_t *touching_rows(const sd_dem_model *m, const sd_dem_arrays *a) {
   for (size_t q = 0; q < a->n_pairs; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
     double d[3], rs = a->r[i] + a->r[j];
-    if (field_separation(m, a, i, j, d) <= rs * rs * margin)
+    if (sd_dem_field_separation(m, a, i, j, d) <= rs * rs * margin)
       touch[i] = touch[j] = 1;
   }
   for (size_t i = 0; i < a->n; i++) {

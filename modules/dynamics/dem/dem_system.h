@@ -157,6 +157,16 @@ typedef struct sd_dem_report {
                             premise failed (never expected; the caller classifies anew) */
 } sd_dem_report;
 
+/* Minimum-image vector from row i to row j in the particle fields; returns
+ * its squared length (the passes outside the step, which have no packed rows). */
+static inline double sd_dem_field_separation(const sd_dem_model *m, const sd_dem_arrays *a,
+                                             size_t i, size_t j, double d[3]) {
+  d[0] = slsdem_min_image(a->x[j] - a->x[i], m->length[0], m->periodic[0]);
+  d[1] = slsdem_min_image(a->y[j] - a->y[i], m->length[1], m->periodic[1]);
+  d[2] = slsdem_min_image(a->z[j] - a->z[i], m->length[2], m->periodic[2]);
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
+
 /* Fills the pair and wall coefficient tables (Tsuji alpha from each pair's
  * restitution). Returns 0, or < 0 when a restitution cannot be reached. */
 int sd_dem_model_prepare(sd_dem_model *m);
@@ -186,6 +196,12 @@ void sd_dem_min_radii(const sd_dem_model *m, const sd_dem_arrays *a, double *rmi
 double sd_dem_stable_dt_for(const sd_dem_model *m, const double *rmin, double v_impact,
                             double fraction_collision, double fraction_rayleigh);
 double sd_dem_overlap_speed_for(const sd_dem_model *m, const double *rmin, double overlap_rel);
+/* The step a listed pair (or wall) closing at v_closing, time_to_contact
+ * from contact, allows (the adaptive rule): either its gap does not close
+ * within the step, or the step resolves the impact it leads to,
+ * max(time_to_contact / 2, fraction_collision t_c(v_closing)). */
+double sd_dem_closing_dt(const sd_dem_model *m, const double *rmin, double time_to_contact,
+                         double v_closing, double fraction_collision, double fraction_rayleigh);
 /* Speed a Hertz pair of the smallest particles would reach from an overlap of
  * overlap_rel x their radius (energy 8/15 E* sqrt(R*) delta^(5/2) = m* v^2/2):
  * after an insertion with overlaps, the step must follow it. */

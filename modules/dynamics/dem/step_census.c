@@ -7,8 +7,8 @@
 #include <slsdem/errors.h>
 #include <stdlib.h>
 
-/* The step a contact or closing pair of speeds v_c (contact) or v_a, gap g
- * (closing) allows, by the adaptive rule (dem_module.c, adaptive_dt). */
+/* The step a contact of speed v_c or a pair closing at v_a across gap g
+ * allows, by the adaptive rule (dem_module.c, adaptive_dt). */
 typedef struct census_rule {
   const sd_dem_model *m;
   const double *rmin;
@@ -20,7 +20,7 @@ static double contact_need(const census_rule *r, double v_c) {
 }
 
 static double closing_need(const census_rule *r, double gap, double v_a) {
-  return fmax(0.5 * gap / v_a, sd_dem_stable_dt_for(r->m, r->rmin, v_a, r->fc, r->fr));
+  return sd_dem_closing_dt(r->m, r->rmin, gap / v_a, v_a, r->fc, r->fr);
 }
 
 enum { BY_FALL, BY_TRAVEL, BY_CONTACT, BY_CLOSING, BY_NONE };
@@ -86,10 +86,7 @@ int sd_dem_step_census(const sd_dem_model *m, const sd_dem_arrays *a, const doub
     if (fi && fj)
       continue;
     double d[3];
-    d[0] = slsdem_min_image(a->x[j] - a->x[i], m->length[0], m->periodic[0]);
-    d[1] = slsdem_min_image(a->y[j] - a->y[i], m->length[1], m->periodic[1]);
-    d[2] = slsdem_min_image(a->z[j] - a->z[i], m->length[2], m->periodic[2]);
-    double dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double dist = sqrt(sd_dem_field_separation(m, a, i, j, d));
     if (!(dist > 0.0))
       continue;
     double rs = a->r[i] + a->r[j];

@@ -1,8 +1,2 @@
-set(DEM ${CMAKE_SOURCE_DIR}/modules/dynamics/dem)
-set(libs)
-if(OpenMP_C_FOUND)
-  set(libs OpenMP::OpenMP_C)
-endif()
-slsdem_add_test(validation_dynamics_coasting SOURCES test_coasting.c
-  ${CMAKE_SOURCE_DIR}/tests/validation/dynamics_common/dem_harness.c ${DEM}/contact.c ${DEM}/dem_system.c
-  LIBRARIES ${libs} LABELS validation TIMEOUT 600)
+slsdem_add_test(validation_dynamics_coasting SOURCES test_coasting.c ${SLSDEM_DEM_KERNEL}
+  LIBRARIES ${SLSDEM_OPENMP_LIBS} LABELS validation TIMEOUT 600)
