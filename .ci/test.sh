@@ -18,7 +18,7 @@ fuzz_seconds=${SLSDEM_FUZZ_SECONDS:-60}
 if [ "$fuzz_seconds" -gt 0 ]; then
   corpus=$(mktemp -d)
   cp tests/fuzz/corpus/* "$corpus/"
-  if ! build-asan/tests/fuzz/pipeline_fuzz -max_total_time="$fuzz_seconds" -print_final_stats=1 \
+  if ! ASAN_OPTIONS=intercept_tls_get_addr=0 build-asan/tests/fuzz/pipeline_fuzz -max_total_time="$fuzz_seconds" -print_final_stats=1 \
     -artifact_prefix="$corpus/crash-" "$corpus" >"$corpus.log" 2>&1; then
     tail -n 60 "$corpus.log" >&2
     echo "fuzzing the pipeline parser found a failing input" >&2

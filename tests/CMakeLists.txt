@@ -1,7 +1,14 @@
 # Each test folder (tests/<kind>/<name>/ or tests/<kind>/) has its own CMakeLists.txt.
 # Tests find the build's modules through SLSDEM_MODULE_PATH.
+# intercept_tls_get_addr=0: the sanitizer runtime of clang 14 (as of LLVM 16) takes a dynamic
+# TLS block whose address falls 16 bytes into a page for one with a pre-2.25 glibc header and
+# reads a bogus range from the two words before it; LeakSanitizer's tracer then dies at exit
+# ("Tracer caught signal 11") by chance, in any test that loads modules with TLS (OpenMP's).
+# Without the interceptor, dynamic TLS blocks are still scanned as the heap blocks they are,
+# reached from the thread's static TLS.
 set(SLSDEM_TEST_ENV "SLSDEM_MODULE_PATH=${SLSDEM_BUILD_MODULE_DIR}"
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1" "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 # slsdem_add_test(<name> SOURCES <files> [LABELS <labels>] [ARGS <args>])
 function(slsdem_add_test name)

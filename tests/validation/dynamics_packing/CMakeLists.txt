@@ -1,7 +1,6 @@
 set(COMMON ${CMAKE_SOURCE_DIR}/tests/validation/dynamics_common)
-# Label no-sanitize: under ASan+UBSan the test is clean (detect_leaks=0), but LeakSanitizer's
-# tracer crashes at exit while reading this process's dynamic TLS ("Tracer caught signal 11",
-# DTLS entry at 0x15a); with LSAN_OPTIONS=use_tls=0 it only lists blocks that glib and dlerror
-# keep in TLS. It also takes ~80 s under the sanitizers on a loaded 2-core machine.
+# The longest test under the sanitizers (~60 s on a 2-core machine). It was once kept out of
+# the sanitized run for LeakSanitizer's tracer crash at exit; that is the dynamic TLS misreading
+# that intercept_tls_get_addr=0 in SLSDEM_TEST_ENV (tests/CMakeLists.txt) avoids.
 slsdem_add_test(validation_dynamics_packing SOURCES test_packing.c ${COMMON}/pour.c ${SLSDEM_DEM_KERNEL}
-  LABELS "validation;no-sanitize" TIMEOUT 600)
+  LABELS "validation" TIMEOUT 600)
