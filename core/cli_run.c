@@ -144,6 +144,11 @@ int sd_cli_run(const sd_cli *c, sd_loader *l, int run) {
     if (f) {
       fprintf(f, "status\t%d\t1\nsteps\t%lld\t1\nwall_time\t%.9g\ts\nsimulated_time\t%.17g\ts\n",
               status, (long long)s.step, s.wall_total, s.t);
+      fprintf(f,
+              "neighbour_builds\t%lld\t1\nneighbour_checks_scanned\t%lld\t1\n"
+              "neighbour_checks_skipped\t%lld\t1\n",
+              (long long)s.neighbour_builds, (long long)s.nb.checks_scanned,
+              (long long)s.nb.checks_skipped);
       for (size_t k = 0; k < s.n_metrics; k++)
         fprintf(f, "%s\t%.17g\t%s\n", s.metrics[k].name, s.metrics[k].value, s.metrics[k].unit);
       for (size_t k = 0; k < s.n_ledger; k++)

@@ -162,6 +162,7 @@ static int h_add_particles(slsdem_host_ctx *ctx, slsdem_index n, const double *x
   size_t f0;
   if (sd_particles_append(&s->particles, (size_t)n, &f0) != 0)
     return SLSDEM_ERR_NOMEM;
+  sd_neighbour_moved_unknown(&s->nb);
   sd_field *pos = sd_particles_field(&s->particles, "position");
   double *x = pos->data[0], *y = pos->data[1], *z = pos->data[2];
   double *r = sd_particles_field(&s->particles, "radius")->data[0];
@@ -324,6 +325,11 @@ static int64_t h_neighbour_builds(slsdem_host_ctx *ctx, double *skin) {
   return (int64_t)ctx->sim->neighbour_builds;
 }
 
+static void h_moved_at_most(slsdem_host_ctx *ctx, double distance) {
+  ctx->inst->moved_bound = distance;
+  ctx->inst->moved_reported = 1;
+}
+
 void sd_host_fill(slsdem_host *h, slsdem_host_ctx *ctx) {
   memset(h, 0, sizeof *h);
   h->size = sizeof *h;
@@ -364,4 +370,5 @@ void sd_host_fill(slsdem_host *h, slsdem_host_ctx *ctx) {
   h->state_read = h_state_read;
   h->thread_count = h_thread_count;
   h->neighbour_builds = h_neighbour_builds;
+  h->moved_at_most = h_moved_at_most;
 }

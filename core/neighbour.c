@@ -214,18 +214,50 @@ int sd_neighbour_brute_force(const sd_particles *p, const slsdem_scene *scene, d
   return 0;
 }
 
+static void moved_reset(sd_neighbour *nb) {
+  nb->moved_since = 0.0;
+  nb->moved_reports = 0;
+  nb->moved_known = 1;
+  nb->skipped = 0;
+}
+
+void sd_neighbour_moved(sd_neighbour *nb, double distance) {
+  if (!(distance >= 0.0) || !isfinite(distance)) {
+    nb->moved_known = 0;
+    return;
+  }
+  nb->moved_since += distance;
+  nb->moved_last = distance;
+  nb->moved_reports++;
+}
+
+void sd_neighbour_moved_unknown(sd_neighbour *nb) { nb->moved_known = 0; }
+
 int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
   if (nb->builds == 0 || p->set.n != nb->n0)
-    return 1;
-  views v;
-  if (get_views(p, &v) != 0)
     return 1;
   /* a pair's gap shrinks by at most the two displacements plus the two
    * radius growths, so both count against skin/2; the growth expected before
    * the next check is taken off, so that no pair can close its gap between
-   * two checks */
-  /* the next step may move a quarter more than the last (a step that grows) */
-  double limit = 0.5 * nb->skin - 1.25 * nb->disp_growth;
+   * two checks; the next step may move a quarter more than the last (a step
+   * that grows). With the hooks' bounds, every row has moved at most
+   * disp_last + moved_since, and the last hook's bound is at least the growth
+   * of the largest displacement: when that passes, so would the scan. */
+  if (nb->moved_known && nb->moved_reports > 0 &&
+      nb->disp_last + nb->moved_since + 1.25 * nb->moved_last <= 0.5 * nb->skin) {
+    nb->checks_skipped++;
+    nb->skipped = 1;
+    return 0;
+  }
+  const int after_skip = nb->skipped && nb->moved_known;
+  views v;
+  if (get_views(p, &v) != 0)
+    return 1;
+  nb->checks_scanned++;
+  /* after skipped checks, the last growth the scans saw is stale: the last
+   * hook's bound stands for it */
+  double growth = after_skip ? nb->moved_last : nb->disp_growth;
+  double limit = 0.5 * nb->skin - 1.25 * growth;
   double limit2 = limit > 0.0 ? limit * limit : -1.0;
   double dmax2 = 0.0, dmax = 0.0;
   int rebuild = 0;
@@ -262,8 +294,9 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
   if (rebuild)
     return 1;
   dmax = fmax(dmax, sqrt(dmax2));
-  nb->disp_growth = fmax(0.0, dmax - nb->disp_last);
+  nb->disp_growth = after_skip ? nb->moved_last : fmax(0.0, dmax - nb->disp_last);
   nb->disp_last = dmax;
+  moved_reset(nb); /* the scan is the truth: the bounds start again from it */
   return 0;
 }
 
@@ -611,6 +644,7 @@ int sd_neighbour_build(sd_neighbour *nb, const sd_particles *p, const slsdem_sce
   if ((rc = remember(nb, &v)) != 0)
     return rc;
   nb->disp_last = 0.0; /* disp_growth is kept: the speeds have not changed */
+  moved_reset(nb);
   nb->builds++;
   return 0;
 

@@ -33,6 +33,16 @@ typedef struct sd_neighbour {
    * step early rather than one step late
    * (large steps of grains in free flight) */
   double disp_last, disp_growth;
+  /* what the modules that move rows said of their hooks since the last scan
+   * (sd_neighbour_moved): the sum of their bounds, the last one, and whether
+   * every change since the scan had one. While disp_last + moved_since plus a
+   * quarter more than the last hook's bound stays within skin / 2, no row can
+   * have moved too far, and the rows are not read */
+  double moved_since, moved_last;
+  int64_t moved_reports; /* hooks that gave a bound since the last scan */
+  int moved_known;       /* 0: a change since the last scan had none */
+  int skipped;           /* a check since the last scan was skipped */
+  int64_t checks_scanned, checks_skipped;
   /* box of the last build, for minimum-image displacements */
   double length[3];
   int periodic[3];
@@ -63,6 +73,12 @@ void sd_neighbour_free(sd_neighbour *nb);
  * image on periodic axes; a radius growth counts as displacement), or the
  * particle count or row order changed, or nothing was built yet; else 0. */
 int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p);
+/* A hook moved no particle's centre by more than distance (m), changed no
+ * radius and no row. */
+void sd_neighbour_moved(sd_neighbour *nb, double distance);
+/* Rows, positions or radii changed by an unknown amount: the next check reads
+ * the rows. */
+void sd_neighbour_moved_unknown(sd_neighbour *nb);
 /* Rebuilds the list and carries pair-field values over by gid key (hash,
  * O(pairs)); a new pair gets each field's initial value. Cutoff of a pair:
  * r_i + r_j + reach + skin. A periodic axis must be at least two of the

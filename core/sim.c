@@ -474,9 +474,12 @@ int sd_sim_init(sd_sim *s, const sd_pipeline *pipe, sd_loader *loader, sd_diag *
     in->active = !(in->desc->flags & SLSDEM_MODULE_START_DORMANT);
     in->min_proposal = INFINITY;
     for (size_t f = 0; f < in->desc->n_fields; f++)
-      if (!strcmp(in->desc->fields[f].name, "position") &&
-          (in->desc->fields[f].access & SLSDEM_WRITE))
-        in->writes_position = 1;
+      if (in->desc->fields[f].access & (SLSDEM_WRITE | SLSDEM_CREATE)) {
+        if (!strcmp(in->desc->fields[f].name, "position"))
+          in->writes_position = 1;
+        if (!strcmp(in->desc->fields[f].name, "radius"))
+          in->writes_radius = 1;
+      }
   }
   /* Fields: creators first, then every read or write must have a producer. */
   for (size_t k = 0; k < s->n_inst; k++) {
@@ -567,9 +570,23 @@ static int subscribed(const sd_instance *in, const char *name) {
   return 0;
 }
 
+/* After a hook of in: what it said of the rows it moved, for the neighbour
+ * list's check (sd_neighbour_moved). A module that may move rows or change
+ * radii and said nothing makes the next check read every row. */
+static void note_motion(sd_sim *s, sd_instance *in) {
+  if (!(in->writes_position || in->writes_radius))
+    return;
+  if (in->moved_reported)
+    sd_neighbour_moved(&s->nb, in->moved_bound);
+  else
+    sd_neighbour_moved_unknown(&s->nb);
+  in->moved_reported = 0;
+}
+
 static int apply_removals(sd_sim *s) {
   if (!s->pending_removal)
     return 0;
+  sd_neighbour_moved_unknown(&s->nb);
   int rc = sd_particles_compact(&s->particles, s->remove_mask);
   free(s->remove_mask);
   s->remove_mask = NULL;
@@ -630,8 +647,10 @@ static int deliver(sd_sim *s, const sd_event *ev) {
     s->current_layer = !strcmp(ev->name, "layer.deposit") ? ev->index : -1;
     double w0 = now_seconds();
     s->stage = ev->name;
+    in->moved_reported = 0;
     int rc = in->desc->on_event(in->self, &in->host, &e);
     in->wall_other += now_seconds() - w0;
+    note_motion(s, in);
     s->current_layer = -1;
     int rc2 = apply_removals(s);
     if (rc < 0 || rc2) {
@@ -788,8 +807,10 @@ static int snapshot_restore(sd_sim *s) {
 static int run_hook(sd_sim *s, sd_instance *in, int phase, double t, double dt, int sub, int nsub) {
   slsdem_step st = {t, dt, s->step, sub, nsub, phase};
   double w0 = now_seconds();
+  in->moved_reported = 0;
   int rc = in->desc->phase[phase](in->self, &in->host, &st);
   in->wall_phase[phase] += now_seconds() - w0;
+  note_motion(s, in);
   in->calls++;
   int rc2 = apply_removals(s);
   if (rc2)

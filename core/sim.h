@@ -67,7 +67,10 @@ struct sd_instance {
   int created;
   int active;
   double slow_budget, slow_elapsed; /* SLOW: proposal and time since last run */
-  int writes_position;
+  int writes_position, writes_radius;
+  /* moved_at_most in the hook running now (writes_position modules) */
+  double moved_bound;
+  int moved_reported;
   /* statistics */
   double wall_phase[SLSDEM_PHASE_COUNT];
   double wall_other; /* propose, events, setup */

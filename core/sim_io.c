@@ -223,6 +223,13 @@ int sd_summary_write(const sd_sim *s, const char *path, int status, sd_diag *dia
   sd_json_int(j, (int64_t)s->particles.set.n);
   sd_json_key(j, "neighbour_builds");
   sd_json_int(j, s->neighbour_builds);
+  sd_json_key(j, "neighbour_checks");
+  sd_json_begin_object(j);
+  sd_json_key(j, "scanned");
+  sd_json_int(j, s->nb.checks_scanned);
+  sd_json_key(j, "skipped");
+  sd_json_int(j, s->nb.checks_skipped);
+  sd_json_end_object(j);
   sd_json_key(j, "wall_time");
   sd_json_begin_object(j);
   sd_json_key(j, "total");

@@ -184,6 +184,15 @@ typedef struct slsdem_host {
    * from the list may be kept, keyed on this count. */
   int64_t (*neighbour_builds)(slsdem_host_ctx *ctx, double *skin);
 
+  /* --- ABI 1.4 --- */
+  /* From a hook of a module that writes positions: in this hook no particle's
+   * centre moved by more than distance (m, minimum image), and no radius
+   * changed (a later call replaces the value). The clock adds these bounds up
+   * and skips the neighbour list's check of every row while their sum proves
+   * no row can have moved skin / 2; a hook of such a module that does not
+   * call it makes the next check read the rows, as before 1.4. */
+  void (*moved_at_most)(slsdem_host_ctx *ctx, double distance);
+
   /* Append new members here only, and bump SLSDEM_ABI_MINOR. */
 } slsdem_host;
 

@@ -14,7 +14,7 @@
 
 #define SLSDEM_ABI_MAGIC 0x534c5344u /* "SLSD" */
 #define SLSDEM_ABI_MAJOR 1
-#define SLSDEM_ABI_MINOR 3
+#define SLSDEM_ABI_MINOR 4
 
 /* Name of the one symbol every module exports (see SLSDEM_MODULE_DEFINE). */
 #define SLSDEM_ENTRY_SYMBOL "slsdem_module_entry"

@@ -361,7 +361,8 @@ static size_t unlisted_next_overlaps(sd_particles *p, const slsdem_scene *sc, co
 /* A swarm, polydisperse 10:1, in a periodic box, every grain moving by
  * `step` per step in its own direction, the list checked before each step:
  * the pairs that overlapped unlisted (and the builds, when asked). */
-static size_t swarm_missed(double skin, double step, int steps, int64_t *builds) {
+static size_t swarm_missed(double skin, double step, int steps, int64_t *builds, int64_t *scanned,
+                           int report) {
   const size_t n = 600;
   double *v = malloc(3 * n * sizeof *v);
   slsdem_rng g;
@@ -388,11 +389,18 @@ static size_t swarm_missed(double skin, double step, int steps, int64_t *builds)
       CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
     missed += unlisted_next_overlaps(&p, &sc, &pr, v, v + n, v + 2 * n);
     drift(&p, v, v + n, v + 2 * n, 1.0);
+    if (report) /* every grain moved by step, to rounding */
+      sd_neighbour_moved(&nb, step * (1.0 + 1e-12));
   }
-  fprintf(stderr, "swarm at %.3g skin per step: %lld builds in %d steps, %zu pairs missed\n",
-          step / skin, (long long)nb.builds, steps, missed);
+  fprintf(stderr,
+          "swarm at %.3g skin per step%s: %lld builds in %d steps, %lld rows scans, %zu pairs "
+          "missed\n",
+          step / skin, report ? " (bounds)" : "", (long long)nb.builds, steps,
+          (long long)nb.checks_scanned, missed);
   if (builds)
     *builds = nb.builds;
+  if (scanned)
+    *scanned = nb.checks_scanned;
   free(v);
   sd_pairs_free(&pr);
   sd_neighbour_free(&nb);
@@ -451,15 +459,17 @@ static void test_rebuild_one_step_early(void) {
   }
   /* a swarm at skin/4 per step; at 0.15 skin per step the list lasts
    * floor(skin / (2 x 0.15 skin)) = 3 steps: rebuilt early, not at every step */
-  CHECK(swarm_missed(skin, 0.25 * skin, 40, NULL) == 0);
+  CHECK(swarm_missed(skin, 0.25 * skin, 40, NULL, NULL, 0) == 0);
   int64_t builds;
-  CHECK(swarm_missed(skin, 0.15 * skin, 40, &builds) == 0);
+  CHECK(swarm_missed(skin, 0.15 * skin, 40, &builds, NULL, 0) == 0);
   CHECK(builds <= 1 + (40 + 2) / 3);
 }
 
 /* At steps much smaller than the skin the rebuild point is skin/2, as it
- * was: the early margin is one step's growth. */
-static void test_rebuild_tiny_steps(void) {
+ * was: the early margin is one step's growth. With the movers' bounds
+ * (report), the same, and the rows are read only in the last checks of each
+ * list. */
+static void tiny_steps(int report) {
   slsdem_scene sc = box(1.0, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL, SLSDEM_BOUNDARY_WALL);
   sd_particles p;
   sd_particles_init(&p);
@@ -472,9 +482,11 @@ static void test_rebuild_tiny_steps(void) {
   memset(&pr, 0, sizeof pr);
   CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
   double x_build = x[5];
-  int rebuilds = 0;
-  for (int step = 0; step < 2600 && rebuilds < 4; step++) {
+  int rebuilds = 0, steps = 0;
+  for (; steps < 2600 && rebuilds < 4; steps++) {
     x[5] += ds;
+    if (report)
+      sd_neighbour_moved(&nb, ds * (1.0 + 1e-9));
     if (sd_neighbour_needs_rebuild(&nb, &p)) {
       double d = x[5] - x_build;
       if (fabs(d - 0.5 * skin) > ds * (1.0 + 1e-6))
@@ -486,9 +498,54 @@ static void test_rebuild_tiny_steps(void) {
     }
   }
   CHECK(rebuilds == 4);
+  CHECK(nb.checks_skipped + nb.checks_scanned == steps);
+  if (report)
+    CHECK(nb.checks_scanned <= 4 * 3);
+  else
+    CHECK(nb.checks_skipped == 0);
+  if (report) {
+    /* a change without a bound: the next check reads the rows */
+    CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+    int64_t scans = nb.checks_scanned;
+    sd_neighbour_moved(&nb, 0.01 * skin);
+    CHECK(sd_neighbour_needs_rebuild(&nb, &p) == 0 && nb.checks_scanned == scans);
+    sd_neighbour_moved_unknown(&nb);
+    x[9] += 0.6 * skin;
+    CHECK(sd_neighbour_needs_rebuild(&nb, &p) == 1 && nb.checks_scanned == scans + 1);
+    CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+    /* no bound since the build (a host that never reports): the rows are read */
+    x[9] += 0.6 * skin;
+    CHECK(sd_neighbour_needs_rebuild(&nb, &p) == 1);
+    CHECK(sd_neighbour_build(&nb, &p, &sc, &pr) == 0);
+    /* a bound that is no number counts as none */
+    sd_neighbour_moved(&nb, NAN);
+    x[9] += 0.6 * skin;
+    CHECK(sd_neighbour_needs_rebuild(&nb, &p) == 1);
+  }
   sd_pairs_free(&pr);
   sd_neighbour_free(&nb);
   sd_particles_free(&p);
+}
+
+/* With the hooks' bounds (sd_neighbour_moved) the rows are read only when
+ * the bounds can no longer prove that none moved too far: the same builds,
+ * no pair missed, and far fewer scans. */
+static void test_rebuild_bounds(void) {
+  const double skin = 0.002;
+  for (int k = 0; k < 2; k++) {
+    double step = k ? 0.15 * skin : 0.01 * skin;
+    int64_t b_scan, b_bound, s_scan, s_bound;
+    CHECK(swarm_missed(skin, step, 60, &b_scan, &s_scan, 0) == 0);
+    CHECK(swarm_missed(skin, step, 60, &b_bound, &s_bound, 1) == 0);
+    CHECK(b_bound == b_scan);
+    /* without bounds every check but the first (nothing built) reads the rows */
+    CHECK(s_scan == 59);
+    if (k == 0)
+      CHECK(s_bound <= 3 * b_bound);
+    else
+      CHECK(s_bound < s_scan);
+  }
+  tiny_steps(1);
 }
 
 int main(void) {
@@ -498,6 +555,7 @@ int main(void) {
   test_carry_over();
   test_rebuild_criterion();
   test_rebuild_one_step_early();
-  test_rebuild_tiny_steps();
+  tiny_steps(0);
+  test_rebuild_bounds();
   return sd_test_finish("unit_neighbour");
 }

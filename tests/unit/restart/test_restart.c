@@ -83,6 +83,8 @@ int main(int argc, char **argv) {
   CHECK(sd_run_output_finish(ro, &a, 0, &d) == 0);
   CHECK(access(ckpt, R_OK) == 0);
   CHECK(a.step > 40 && a.neighbour_builds > 2); /* the test must exercise rebuilds */
+  /* the fixture writes positions and gives no moved_at_most bound: every check reads the rows */
+  CHECK(a.nb.checks_skipped == 0 && a.nb.checks_scanned > 0);
 
   /* Run D: the same pipeline ending at 1e-4 s, with its checkpoint there. */
   char ckpt_d[4096], ckpt_f[4096];

@@ -9,6 +9,7 @@ add_test(NAME validation_dynamics_pipeline_layer
           "dynamics.deposit.achieved_mean_diameter < 5.2e-5"
           "dynamics.dem.census_samples >= 1" "dynamics.dem.census_gain_blocks >= 1"
           "dynamics.dem.census_gain_ideal >= 1" "dynamics.dem.census_level0_fraction <= 1"
+          "neighbour_checks_skipped > 0" "neighbour_builds >= 2"
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME validation_dynamics_pipeline_open_bottom
   COMMAND sh ${check} $<TARGET_FILE:slsdem> ${SLSDEM_BUILD_MODULE_DIR}
