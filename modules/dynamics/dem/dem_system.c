@@ -1097,10 +1097,12 @@ static inline void store_force(sd_dem_arrays *a, size_t i, const double *fk, int
 
 static inline __attribute__((always_inline)) row_sums
 kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, const double *fk,
-           double half_prev, double h, double dt, int rot, int energies, double g_norm) {
+           double half_prev, double h, double dt, int rot, int energies, double g_norm, int store_f,
+           int spin) {
   row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0};
   double mi = pk[4], im = 1.0 / mi;
-  store_force(a, i, fk, rot);
+  if (store_f)
+    store_force(a, i, fk, rot);
   if (g_norm > 0.0 && !a->no_balance) {
     /* each grain counts at most 1: a few ringing rattlers do not outweigh a
      * static bed (min as a select: fmin is a library call here) */
@@ -1134,7 +1136,7 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
   a->z[i] = p[2];
   if (!isfinite(v2) || !isfinite(fk[0] + fk[1] + fk[2]))
     acc.bad = 1;
-  if (rot) {
+  if (rot && spin) {
     double ri = pk[3], ii = im / (0.4 * ri * ri);
     double wx = a->wx[i] + half_prev * fk[3] * ii;
     double wy = a->wy[i] + half_prev * fk[4] * ii;
@@ -1143,6 +1145,9 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
     a->wx[i] = wx + h * fk[3] * ii;
     a->wy[i] = wy + h * fk[4] * ii;
     a->wz[i] = wz + h * fk[5] * ii;
+  } else if (rot) { /* no torque: the spin stays (w + 0 is w, but for the sign of a zero) */
+    double ri = pk[3], wx = a->wx[i], wy = a->wy[i], wz = a->wz[i];
+    acc.ke_spin = 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
   }
   return acc;
 }
@@ -1382,7 +1387,14 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
       const double pk[5] = {a->x[i], a->y[i], a->z[i], ri, mi};
       const double fk[6] = {
           mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2], 0.0, 0.0, 0.0};
-      sums_add(sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
+      /* a row marked 1 gets its force and torque stored once, then is
+       * marked 2: they stay m g and 0 while it flies (the marks are made
+       * anew after every rebuild, and so after a restore) */
+      const int store_f = coast[i] == 1;
+      sums_add(sum,
+               kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm, store_f, 0));
+      if (store_f)
+        coast[i] = 2;
       out->moving++;
       out->coasting++;
       if (coast_prepare(m, a, i, h, ri, 1.0 / mi, &out->pre)) {
@@ -1404,7 +1416,7 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
       continue;
     }
     out->moving++;
-    sums_add(sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm));
+    sums_add(sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm, 1, 1));
     /* the next step's rows, while this particle is in cache; overwrites pk
      * and fk, read above */
     out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);

@@ -72,9 +72,12 @@ typedef struct sd_dem_arrays {
   int continues;
   /* 1: the caller does not need sd_dem_report.force_ratio from this step */
   int no_balance;
-  /* per row, 1: in free flight until the pair list is rebuilt (see
-   * sd_dem_mark_coasting), NULL: none. Owned by the caller; the step may clear
-   * an entry whose row met a wall after all (sd_dem_report.coast_breaks). */
+  /* per row, nonzero: in free flight until the pair list is rebuilt (see
+   * sd_dem_mark_coasting, which marks 1), NULL: none. Owned by the caller;
+   * the step marks 2 a row whose force m g and zero torque it has stored, and
+   * may clear an entry whose row met a wall after all
+   * (sd_dem_report.coast_breaks). Mark anew after anything rewrites the
+   * force fields (a restore). */
   uint8_t *coast;
   /* a number that changes whenever the pair list is rebuilt (0: unknown).
    * With it, threaded Hertz steps give each thread the pairs of its own rows
