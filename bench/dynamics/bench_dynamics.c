@@ -57,6 +57,7 @@ static void lattice_bed(dem_world *w, int nx, int nz, double friction) {
   double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 4) * a};
   slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL};
   world_init(w, lo, hi, b, -9.81, SD_DEM_HERTZ, friction > 0, 0, 0);
+  w->report_moves = 1; /* the neighbour check as in slsdem run */
   w->mat[0].friction = friction;
   world_prepare(w);
   for (int k = 0; k < nz; k++)
@@ -204,6 +205,7 @@ static void free_flight(long steps) {
         w.model.threads = 1;
         w.continuous = 1;
         w.coast = mode > 0;
+        w.report_moves = 1;
         cloud_fill(&w, 25, 26, r, scene);
         w.coast_reach = mode == 2 ? 0.25 * w.nb.skin : 0.0;
         sd_dem_arrays a;

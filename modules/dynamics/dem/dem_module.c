@@ -9,7 +9,6 @@
 #include "dem_system.h"
 #include "step_census.h"
 
-#include <float.h>
 #include <math.h>
 #include <slsdem/slsdem.h>
 #include <stdio.h>
@@ -502,16 +501,8 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
                  "check the materials; lower dt_fraction");
     return SLSDEM_ERR_NUMERIC;
   }
-  if (SLSDEM_HOST_HAS(host, moved_at_most)) {
-    /* every moving row drifted by dt v_{n+1/2}; the margin covers the
-     * rounding of x + dt v and of the periodic wrap (a few ulps of the
-     * largest coordinate), so the clock may skip reading the rows */
-    double extent = 0.0;
-    for (int ax = 0; ax < 3; ax++)
-      extent = fmax(extent, fmax(fabs(m->model.lo[ax]), fabs(m->model.hi[ax])));
-    double moved = step->dt * rep.max_drift_speed * (1.0 + 1e-12) + 8.0 * DBL_EPSILON * extent;
-    host->moved_at_most(ctx, moved);
-  }
+  if (SLSDEM_HOST_HAS(host, moved_at_most)) /* the clock may then skip reading the rows */
+    host->moved_at_most(ctx, sd_dem_moved_bound(&m->model, step->dt, &rep));
   if (m->census_interval > 0 && m->steps % m->census_interval == 0) {
     refresh_radii(m, &a);
     rc = sd_dem_step_census(&m->model, &a, m->rmin, m->fraction_collision,

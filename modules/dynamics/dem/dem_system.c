@@ -2,6 +2,7 @@
 #include "dem_system.h"
 #include "contact.h"
 
+#include <float.h>
 #include <math.h>
 #include <slsdem/errors.h>
 #include <stdlib.h>
@@ -1772,6 +1773,13 @@ size_t sd_dem_mark_coasting(const sd_dem_model *m, sd_dem_arrays *a, double skin
         a->hx[q] = a->hy[q] = a->hz[q] = 0.0;
     }
   return count;
+}
+
+double sd_dem_moved_bound(const sd_dem_model *m, double dt, const sd_dem_report *rep) {
+  double extent = 0.0;
+  for (int ax = 0; ax < 3; ax++)
+    extent = fmax(extent, fmax(fabs(m->lo[ax]), fabs(m->hi[ax])));
+  return dt * rep->max_drift_speed * (1.0 + 1e-12) + 8.0 * DBL_EPSILON * extent;
 }
 
 void sd_dem_min_radii(const sd_dem_model *m, const sd_dem_arrays *a, double *rmin) {

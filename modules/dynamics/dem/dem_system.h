@@ -180,6 +180,12 @@ static inline double sd_dem_mass(const sd_dem_model *m, double r, int32_t mat) {
   return m->mat[mat].density * (4.0 / 3.0 * 3.14159265358979323846) * r * r * r;
 }
 
+/* How far at most any row moved in the step of length dt just taken, whose
+ * report is rep: dt times its largest drift speed, with a margin for the
+ * rounding of x + dt v and of the periodic wrap (a few ulps of the box's
+ * largest coordinate). For the neighbour list's check (host moved_at_most). */
+double sd_dem_moved_bound(const sd_dem_model *m, double dt, const sd_dem_report *rep);
+
 /* One velocity-Verlet step of length dt (see above). energies: also fill
  * elastic and gravity_pe. Returns 0 or SLSDEM_ERR_NOMEM. */
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,

@@ -159,6 +159,8 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
     return rc;
   w->coasting_steps += (long long)rep->n_coasting;
   w->coast_moved += dt * rep->max_drift_speed;
+  if (w->report_moves)
+    sd_neighbour_moved(&w->nb, sd_dem_moved_bound(&w->model, dt, rep));
   w->coast_breaks += (long long)rep->coast_breaks;
   if (rep->coast_breaks)
     w->coast_builds = -1; /* classify anew */
@@ -167,6 +169,7 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   int64_t *rows = malloc((a.n + 1) * sizeof *rows);
   size_t k = sd_dem_outside_open(&w->model, &a, rows);
   if (k > 0) {
+    sd_neighbour_moved_unknown(&w->nb);
     unsigned char *rm = calloc(a.n, 1);
     for (size_t q = 0; q < k; q++)
       rm[rows[q]] = 1;

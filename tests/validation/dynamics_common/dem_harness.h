@@ -23,6 +23,10 @@ typedef struct dem_world {
   int continuous;
   int no_pairs_version; /* 1: the kernel is not told when the pair list changes (slot path) */
   int rows_changed;     /* the last step removed particles */
+  /* 1: each step tells the neighbour list how far its rows moved at most
+   * (sd_neighbour_moved), as dynamics.dem tells the clock; only when nothing
+   * outside world_step moves the particles */
+  int report_moves;
   /* 1: free flight (sd_dem_mark_coasting after each neighbour build) */
   int coast;
   double coast_reach; /* m, 0: marks last until the rebuild only */
