@@ -242,7 +242,8 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
    * two checks; the next step may move a quarter more than the last (a step
    * that grows). With the hooks' bounds, every row has moved at most
    * disp_last + moved_since, and the last hook's bound is at least the growth
-   * of the largest displacement: when that passes, so would the scan. */
+   * of the largest displacement: when that passes, so would a scan that took
+   * the bound for the growth. */
   if (nb->moved_known && nb->moved_reports > 0 &&
       nb->disp_last + nb->moved_since + 1.25 * nb->moved_last <= 0.5 * nb->skin) {
     nb->checks_skipped++;
