@@ -570,9 +570,10 @@ static int subscribed(const sd_instance *in, const char *name) {
   return 0;
 }
 
-/* After a hook of in: what it said of the rows it moved, for the neighbour
- * list's check (sd_neighbour_moved). A module that may move rows or change
- * radii and said nothing makes the next check read every row. */
+/* After a hook of in (its callers clear moved_reported before it): what it
+ * said of the rows it moved, for the neighbour list's check
+ * (sd_neighbour_moved). A module that may move rows or change radii and said
+ * nothing makes the next check read every row. */
 static void note_motion(sd_sim *s, sd_instance *in) {
   if (!(in->writes_position || in->writes_radius))
     return;
@@ -580,7 +581,6 @@ static void note_motion(sd_sim *s, sd_instance *in) {
     sd_neighbour_moved(&s->nb, in->moved_bound);
   else
     sd_neighbour_moved_unknown(&s->nb);
-  in->moved_reported = 0;
 }
 
 static int apply_removals(sd_sim *s) {

@@ -1137,18 +1137,21 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
   a->z[i] = p[2];
   if (!isfinite(v2) || !isfinite(fk[0] + fk[1] + fk[2]))
     acc.bad = 1;
-  if (rot && spin) {
-    double ri = pk[3], ii = im / (0.4 * ri * ri);
-    double wx = a->wx[i] + half_prev * fk[3] * ii;
-    double wy = a->wy[i] + half_prev * fk[4] * ii;
-    double wz = a->wz[i] + half_prev * fk[5] * ii;
+  if (rot) {
+    /* without spin (no torque) the spin stays: w + 0 is w, but for the sign of a zero */
+    double ri = pk[3], ii = spin ? im / (0.4 * ri * ri) : 0.0;
+    double wx = a->wx[i], wy = a->wy[i], wz = a->wz[i];
+    if (spin) {
+      wx += half_prev * fk[3] * ii;
+      wy += half_prev * fk[4] * ii;
+      wz += half_prev * fk[5] * ii;
+    }
     acc.ke_spin = 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
-    a->wx[i] = wx + h * fk[3] * ii;
-    a->wy[i] = wy + h * fk[4] * ii;
-    a->wz[i] = wz + h * fk[5] * ii;
-  } else if (rot) { /* no torque: the spin stays (w + 0 is w, but for the sign of a zero) */
-    double ri = pk[3], wx = a->wx[i], wy = a->wy[i], wz = a->wz[i];
-    acc.ke_spin = 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
+    if (spin) {
+      a->wx[i] = wx + h * fk[3] * ii;
+      a->wy[i] = wy + h * fk[4] * ii;
+      a->wz[i] = wz + h * fk[5] * ii;
+    }
   }
   return acc;
 }
