@@ -660,6 +660,10 @@ static int dem_finish(void *self, const slsdem_host *host) {
   host->metric_set(ctx, "coasting_steps", m->coasting_steps, "1");
   if (m->coast_breaks > 0.0)
     host->metric_set(ctx, "coast_breaks", m->coast_breaks, "1");
+  const sd_dem_owned *own = &m->scratch.owned;
+  if (own->pair_seconds_mean > 0.0) /* threads owned rows in some step */
+    host->metric_set(ctx, "thread_pair_balance", own->pair_seconds_slowest / own->pair_seconds_mean,
+                     "1");
   host->metric_set(ctx, "particles", (double)host->particle_count(ctx), "1");
   host->metric_set(ctx, "removed", (double)m->removed, "1");
   host->metric_set(ctx, "kinetic_energy_per_particle", m->last_ke, "J");

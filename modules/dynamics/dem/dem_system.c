@@ -91,8 +91,10 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->defer_n);
   free(o->defer_q);
   free(o->defer_h);
-  free(o->chunk_pair_seconds);
+  free(o->block_pair_cost);
+  free(o->block_step_cost);
   free(o->pair_seconds);
+  free(o->share_cost);
   memset(s, 0, sizeof *s);
 }
 
@@ -709,6 +711,11 @@ enum { CB = 64 };
 /* rows per chunk of the finishing pass (its sums are added by chunk: part of
  * the report's bits), pairs per chunk of the threaded pair loop */
 enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
+/* rows per block of the threads' own rows (sd_dem_owned), as a shift: 128,
+ * finer than a chunk, so that the pairs can be split evenly (ranges of
+ * 1024-row chunks were 5.5 % apart in time over stage 1 of the thesis bed: its
+ * pairs lie in a few chunks of low rows) */
+enum { OWNER_SHIFT = 7 };
 
 typedef struct contact_block {
   int n;
@@ -958,11 +965,13 @@ static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3]
 
 /* Pairs [q0, q1) of a Hertz model without rolling resistance, or with a
  * list the pairs list[q0..q1) (4 q + sides, sd_dem_owned). In slot mode the
- * caller has zeroed nothing: pairs not in contact get zero slots here. */
+ * caller has zeroed nothing: pairs not in contact get zero slots here. With
+ * block_cost, each pair adds its cost to the owner block of the row it is
+ * listed for (1 for a pair whose rows are read, a quarter for a skip). */
 static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P,
                           const uint64_t *list, size_t q0, size_t q1, double dt_hist, int rot,
                           contact_block_fn fn, contact_block *b, pair_sink *sink, step_stats *st,
-                          double *chunk_cost) {
+                          double *block_cost) {
   size_t skipped = 0;
   const int hist_on = a->hx != NULL;
   const uint8_t *coast = a->coast;
@@ -970,11 +979,11 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
   pair_memo memo;
   memo_init(&memo);
   b->n = 0;
-  /* the cost of the current row chunk, kept in a register: an add to memory
+  /* the cost of the current owner block, kept in a register: an add to memory
    * per pair made each pair wait for the last one's store (a quarter of the
    * samples of a coasting pour on two threads). Sums of quarters are exact,
    * so the totals do not depend on the grouping. */
-  size_t cost_chunk = SIZE_MAX;
+  size_t cost_block = SIZE_MAX;
   double cost_sum = 0.0;
   for (size_t e = q0; e < q1; e++) {
     size_t q = list ? (size_t)(list[e] >> 2) : e;
@@ -983,12 +992,12 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
     int skip = (coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j]);
-    if (chunk_cost) { /* for the threads' shares: a skip costs a quarter of a read */
-      size_t c = ((side & 1u) ? i : j) / ROW_CHUNK;
-      if (c != cost_chunk) {
-        if (cost_chunk != SIZE_MAX)
-          chunk_cost[cost_chunk] += cost_sum;
-        cost_chunk = c;
+    if (block_cost) { /* for the threads' shares: a skip costs a quarter of a read */
+      size_t c = ((side & 1u) ? i : j) >> OWNER_SHIFT;
+      if (c != cost_block) {
+        if (cost_block != SIZE_MAX)
+          block_cost[cost_block] += cost_sum;
+        cost_block = c;
         cost_sum = 0.0;
       }
       cost_sum += skip ? 0.25 : 1.0;
@@ -1052,8 +1061,8 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
   }
   block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
-  if (chunk_cost && cost_chunk != SIZE_MAX)
-    chunk_cost[cost_chunk] += cost_sum;
+  if (block_cost && cost_block != SIZE_MAX)
+    block_cost[cost_block] += cost_sum;
   return q1 - q0 - skipped; /* the pairs whose rows were read */
 }
 
@@ -1241,15 +1250,23 @@ static int room(void **p, size_t n, size_t size) {
   return 0;
 }
 
+/* Steps after which a split made from the pair counts alone is made again
+ * from the costs its steps found. */
+enum { PRIOR_STEPS = 8 };
+
 /* The threads' own rows and pairs for this pair list (sd_dem_owned), made
- * when the list, the rows or the thread count changed: the rows split into
- * nt contiguous ranges of row chunks of equal pair time as last measured
- * (chunk_pair_seconds), then each pair listed, in list order, for the thread
- * of its i and for the thread of its j. Returns 0 or SLSDEM_ERR_NOMEM. */
-static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunks, size_t nt) {
+ * when the list, the rows or the thread count changed, or when the split
+ * was a guess and PRIOR_STEPS have measured the pairs: the rows split into
+ * nt contiguous ranges of owner blocks of equal pair cost (block_pair_cost,
+ * summed over the last list's steps), then each pair listed, in list order,
+ * for the thread of its i and for the thread of its j. Returns 0 or
+ * SLSDEM_ERR_NOMEM. */
+static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   sd_dem_owned *o = &s->owned;
   size_t n = a->n, np = a->n_pairs;
-  if (o->version == a->pairs_version && o->n == n && o->np == np && o->threads == nt)
+  const size_t n_blocks = (n + ((size_t)1 << OWNER_SHIFT) - 1) >> OWNER_SHIFT;
+  if (o->version == a->pairs_version && o->n == n && o->np == np && o->threads == nt &&
+      !(o->from_prior && o->list_steps >= PRIOR_STEPS))
     return 0;
   o->version = 0; /* until complete */
   if (o->cap_threads < nt + 1) {
@@ -1257,21 +1274,49 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunk
         room((void **)&o->start, nt + 1, sizeof(size_t)) ||
         room((void **)&o->defer_start, nt + 1, sizeof(size_t)) ||
         room((void **)&o->defer_n, nt + 1, sizeof(size_t)) ||
-        room((void **)&o->pair_seconds, nt + 1, sizeof(double)))
+        room((void **)&o->pair_seconds, nt + 1, sizeof(double)) ||
+        room((void **)&o->share_cost, nt + 1, sizeof(double)))
       return SLSDEM_ERR_NOMEM;
     o->cap_threads = nt + 1;
   }
-  if (o->cap_chunks < n_chunks) {
-    if (room((void **)&o->chunk_pair_seconds, n_chunks, sizeof(double)))
+  if (o->cap_blocks < n_blocks) {
+    if (room((void **)&o->block_pair_cost, n_blocks, sizeof(double)) ||
+        room((void **)&o->block_step_cost, n_blocks, sizeof(double)))
       return SLSDEM_ERR_NOMEM;
-    o->cap_chunks = n_chunks;
+    o->cap_blocks = n_blocks;
     o->n = 0;
   }
-  if (o->n != n) /* other rows: no measured pair work yet */
-    for (size_t c = 0; c < n_chunks; c++)
-      o->chunk_pair_seconds[c] = 1.0;
-  split_work(o->chunk_pair_seconds, n_chunks, nt, o->bounds);
-  size_t *owner = malloc((n_chunks ? n_chunks : 1) * sizeof *owner);
+  double *cost = o->block_pair_cost, measured = 0.0;
+  if (o->n == n)
+    for (size_t c = 0; c < n_blocks; c++)
+      measured += cost[c];
+  o->from_prior = o->n != n || o->list_steps == 0 || !(measured > 0.0);
+  if (o->from_prior) {
+    /* other rows, or nothing measured yet: each block's count of pair ends
+     * stands for its time (rows split evenly instead left one thread ~20
+     * times the pair time of the other in the pour, as the grains low in
+     * the box have the contacts) */
+    for (size_t c = 0; c < n_blocks; c++)
+      cost[c] = 0.0;
+    for (size_t q = 0; q < np; q++) {
+      cost[(size_t)a->pairs[q].i >> OWNER_SHIFT] += 1.0;
+      cost[(size_t)a->pairs[q].j >> OWNER_SHIFT] += 1.0;
+    }
+  }
+  split_work(cost, n_blocks, nt, o->bounds);
+  o->block_cost_max = 0.0;
+  for (size_t t = 0; t < nt; t++) {
+    o->share_cost[t] = 0.0;
+    for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++) {
+      o->share_cost[t] += cost[c];
+      o->block_cost_max = cost[c] > o->block_cost_max ? cost[c] : o->block_cost_max;
+    }
+  }
+  /* the new list's costs are summed from its first step */
+  for (size_t c = 0; c < n_blocks; c++)
+    cost[c] = 0.0;
+  o->list_steps = 0;
+  size_t *owner = malloc((n_blocks ? n_blocks : 1) * sizeof *owner);
   if (!owner)
     return SLSDEM_ERR_NOMEM;
   for (size_t t = 0; t < nt; t++)
@@ -1281,7 +1326,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunk
   for (size_t t = 0; t <= nt; t++)
     o->start[t] = o->defer_start[t] = 0;
   for (size_t q = 0; q < np; q++) {
-    size_t ci = (size_t)a->pairs[q].i / ROW_CHUNK, cj = (size_t)a->pairs[q].j / ROW_CHUNK;
+    size_t ci = (size_t)a->pairs[q].i >> OWNER_SHIFT, cj = (size_t)a->pairs[q].j >> OWNER_SHIFT;
     size_t ti = owner[ci], tj = owner[cj];
     o->start[ti + 1]++;
     if (tj != ti) {
@@ -1312,8 +1357,8 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t n_chunk
   for (size_t t = 0; t < nt; t++)
     o->defer_n[t] = o->start[t];
   for (size_t q = 0; q < np; q++) {
-    size_t ti = owner[(size_t)a->pairs[q].i / ROW_CHUNK];
-    size_t tj = owner[(size_t)a->pairs[q].j / ROW_CHUNK];
+    size_t ti = owner[(size_t)a->pairs[q].i >> OWNER_SHIFT];
+    size_t tj = owner[(size_t)a->pairs[q].j >> OWNER_SHIFT];
     if (ti == tj) {
       o->entries[o->defer_n[ti]++] = ((uint64_t)q << 2) | 3u;
     } else {
@@ -1503,7 +1548,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         (rc = work_table(&s->pair_work, &s->cap_pair_work, &s->pair_work_for, n_pchunks, np)) != 0)
       return rc;
     if (owner_mode) {
-      if ((rc = owned_lists(s, a, n_chunks, (size_t)nthreads)) != 0)
+      if ((rc = owned_lists(s, a, (size_t)nthreads)) != 0)
         return rc;
       /* the pass after the pairs has its own shares: its work and the pairs'
        * lie in different rows, and a barrier separates the two */
@@ -1621,26 +1666,39 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         pair_sink sink = {
             F, NULL, NULL, 0.0, o->defer_q + o->defer_start[t], o->defer_h + 3 * o->defer_start[t],
             0};
+        double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          o->chunk_pair_seconds[c] = 0.0;
+          step_cost[c] = 0.0;
         (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, block_fn,
-                          &b, &sink, &local, o->chunk_pair_seconds);
+                          &b, &sink, &local, step_cost);
         o->defer_n[t] = sink.n_defer;
         o->pair_seconds[t] = wall_seconds() - t0;
-        /* the pair time shared out over the chunks by their pairs read (a
-         * skipped pair counts a quarter): the next lists' shares */
-        double cost = 0.0;
+        /* the range's pair time shared out over its blocks by their counts,
+         * summed over the list's steps: the next split's costs */
+        double count = 0.0;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          cost += o->chunk_pair_seconds[c];
-        double per = cost > 0.0 ? o->pair_seconds[t] / cost : 0.0;
+          count += step_cost[c];
+        double per = count > 0.0 ? o->pair_seconds[t] / count : 0.0;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          o->chunk_pair_seconds[c] *= per;
+          o->block_pair_cost[c] += per * step_cost[c];
       }
 #pragma omp critical
       stats_merge(&st, &local);
       /* every pair has been read: the shared springs can be written, and the
        * rows the other thread reads can be prepared anew */
 #pragma omp barrier
+#pragma omp master
+      {
+        /* the wait at that barrier, for the balance metric */
+        double slowest = 0.0, sum = 0.0;
+        for (size_t t = 0; t < (size_t)nthreads; t++) {
+          slowest = o->pair_seconds[t] > slowest ? o->pair_seconds[t] : slowest;
+          sum += o->pair_seconds[t];
+        }
+        o->pair_seconds_slowest += slowest;
+        o->pair_seconds_mean += sum / (double)nthreads;
+        o->list_steps++;
+      }
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
         if (hist_on)
           for (size_t k = 0; k < o->defer_n[t]; k++) {

@@ -85,27 +85,40 @@ typedef struct sd_dem_arrays {
   uint64_t pairs_version;
 } sd_dem_arrays;
 
-/* Threaded Hertz steps without slots: thread t owns the rows of the row
- * chunks [bounds[t], bounds[t + 1]) for the life of one pair list (ranges of
- * equal pair time as last measured), computes
- * every listed pair that touches them, in list order, and adds each result
- * only into its own rows; a pair between two threads' rows is computed by
- * both. So each row gets its terms in the one-thread order and nothing is
- * summed afterwards. The tangential spring of a shared pair is read by both
- * and written, after a barrier, by the owner of its i (from defer_*). */
+/* Threaded Hertz steps without slots: thread t owns the rows of the owner
+ * blocks (128 rows) [bounds[t], bounds[t + 1]) for the life of one pair
+ * list, computes every listed pair that touches them, in list order, and
+ * adds each result only into its own rows; a pair between two threads' rows
+ * is computed by both. So each row gets its terms in the one-thread order
+ * and nothing is summed afterwards. The tangential spring of a shared pair
+ * is read by both and written, after a barrier, by the owner of its i (from
+ * defer_*). The ranges have equal pair time as measured over all the steps
+ * of the last list: each range's time per step shared out over its blocks
+ * by their counts (pairs read, a skipped pair a quarter), summed over the
+ * steps, so that one noisy step cannot skew a split kept for hundreds of
+ * steps. With no list measured yet, the blocks' counts of pair ends stand
+ * for their time, and the split is made again after PRIOR_STEPS steps. */
 typedef struct sd_dem_owned {
-  uint64_t version;           /* the pair list these were made for (0: none) */
-  size_t n, np, threads;      /* and its rows, pairs, threads */
-  size_t *bounds;             /* threads + 1, in row chunks */
-  size_t *start;              /* threads + 1: thread t's entries [start[t], start[t + 1]) */
-  uint64_t *entries;          /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
-  size_t *defer_start;        /* threads + 1: room for the springs thread t defers */
-  size_t *defer_n;            /* threads: springs deferred in this step */
-  size_t *defer_q;            /* pair of each deferred spring */
-  double *defer_h;            /* 3 per deferred spring */
-  double *chunk_pair_seconds; /* per row chunk: the last step's pair time (s), for the next lists */
-  double *pair_seconds;       /* threads: the last step's pair time per thread share */
-  size_t cap_entries, cap_defer, cap_threads, cap_chunks;
+  uint64_t version;        /* the pair list these were made for (0: none) */
+  size_t n, np, threads;   /* and its rows, pairs, threads */
+  size_t *bounds;          /* threads + 1, in owner blocks */
+  size_t *start;           /* threads + 1: thread t's entries [start[t], start[t + 1]) */
+  uint64_t *entries;       /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
+  size_t *defer_start;     /* threads + 1: room for the springs thread t defers */
+  size_t *defer_n;         /* threads: springs deferred in this step */
+  size_t *defer_q;         /* pair of each deferred spring */
+  double *defer_h;         /* 3 per deferred spring */
+  double *block_pair_cost; /* per owner block: pair time (s) summed over this list's steps */
+  double *block_step_cost; /* per owner block: this step's count (pairs read, skips 1/4) */
+  double *share_cost;      /* threads: the cost the split gave each range */
+  double block_cost_max;   /* the largest block cost the split was made from */
+  int from_prior;          /* the split is from pair counts, not from measured costs */
+  size_t list_steps;       /* steps made with this split */
+  double *pair_seconds;    /* threads: the last step's pair time of each range (s) */
+  /* over all threaded steps: the slowest range's pair time and the mean
+   * range's, summed (s): their ratio is the pairs' balance (1: no wait) */
+  double pair_seconds_slowest, pair_seconds_mean;
+  size_t cap_entries, cap_defer, cap_threads, cap_blocks;
 } sd_dem_owned;
 
 /* Doubles per particle of the kernel's scratch rows (packed row, force accumulators). */

@@ -15,8 +15,14 @@
 #include <slsdem/random.h>
 #include <string.h>
 
+/* The split of the owned rows at the end of a run (threads owning rows). */
+typedef struct split_seen {
+  int owned, from_prior;
+  double share_cost[2], block_cost_max, balance_seconds;
+} split_seen;
+
 static void run(int threads, int continuous, int law, int slots, size_t *n_out, double **state,
-                sd_dem_report *last) {
+                sd_dem_report *last, split_seen *split) {
   const double r = 25e-6, a = 1.995 * r; /* 0.25 % overlaps on a lattice */
   const int nx = 24, nz = 16;
   double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 8) * a};
@@ -56,6 +62,16 @@ static void run(int threads, int continuous, int law, int slots, size_t *n_out, 
       memcpy(*state + (size_t)(3 * f + c) * n, world_real(&w, names[f], c), n * sizeof(double));
   *n_out = n;
   *last = rep;
+  const sd_dem_owned *o = &w.scratch.owned;
+  memset(split, 0, sizeof *split);
+  split->owned = o->version != 0 && o->threads == 2;
+  if (split->owned) {
+    split->from_prior = o->from_prior;
+    split->share_cost[0] = o->share_cost[0];
+    split->share_cost[1] = o->share_cost[1];
+    split->block_cost_max = o->block_cost_max;
+    split->balance_seconds = o->pair_seconds_slowest / o->pair_seconds_mean;
+  }
   printf("law %d, %d thread(s)%s, rows %s: %zu grains, %zu pairs listed, %lld contacts at the "
          "end\n",
          law, threads, slots ? " with per-pair slots" : "",
@@ -75,10 +91,26 @@ int main(void) {
     size_t n1, n2, n3, n4;
     double *s1, *s2, *s3, *s4;
     sd_dem_report r1, r2, r3, r4;
-    run(1, 0, law, 0, &n1, &s1, &r1);
-    run(2, 0, law, 0, &n2, &s2, &r2);
-    run(1, 1, law, 0, &n3, &s3, &r3);
-    run(2, 0, law, 1, &n4, &s4, &r4);
+    split_seen p1, p2, p3, p4;
+    run(1, 0, law, 0, &n1, &s1, &r1, &p1);
+    run(2, 0, law, 0, &n2, &s2, &r2, &p2);
+    run(1, 1, law, 0, &n3, &s3, &r3, &p3);
+    run(2, 0, law, 1, &n4, &s4, &r4, &p4);
+    /* the owned rows (Hertz, with a pairs_version): the ranges split from the
+     * pairs counted over the list's steps, not from the first guess, and
+     * apart by at most one block's cost (the split is contiguous in blocks) */
+    CHECK(!p1.owned && !p3.owned && !p4.owned);
+    CHECK(p2.owned == (law == SD_DEM_HERTZ));
+    if (p2.owned) {
+      double gap = fabs(p2.share_cost[0] - p2.share_cost[1]);
+      printf("law %d: owned ranges of pair cost %.6g and %.6g (largest block %.6g), pair time "
+             "slowest over mean %.3f\n",
+             law, p2.share_cost[0], p2.share_cost[1], p2.block_cost_max, p2.balance_seconds);
+      CHECK(!p2.from_prior);
+      CHECK(p2.share_cost[0] > 0.0 && p2.share_cost[1] > 0.0);
+      CHECK(gap <= p2.block_cost_max);
+      CHECK(p2.balance_seconds >= 1.0 && isfinite(p2.balance_seconds));
+    }
     CHECK(n1 == n2 && n1 == n3 && n1 == n4);
     int d12 = count_differences(s1, s2, 12 * n1), d13 = count_differences(s1, s3, 12 * n1),
         d14 = count_differences(s1, s4, 12 * n1);
