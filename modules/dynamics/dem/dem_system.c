@@ -1250,13 +1250,16 @@ static int room(void **p, size_t n, size_t size) {
   return 0;
 }
 
-/* Steps after which a split made from the pair counts alone is made again
- * from the costs its steps found. */
-enum { PRIOR_STEPS = 8 };
+/* Steps after which a split is made again from the times its steps
+ * measured, also within one pair list: soon after a guess from the pair
+ * counts, and then every RESPLIT_STEPS (a settled bed keeps a list for ~900
+ * steps; the first steps after a restart or an insertion run on cold caches
+ * and fresh pages, so 8 steps alone made a split 11 % out of balance). */
+enum { PRIOR_STEPS = 8, RESPLIT_STEPS = 256 };
 
 /* The threads' own rows and pairs for this pair list (sd_dem_owned), made
- * when the list, the rows or the thread count changed, or when the split
- * was a guess and PRIOR_STEPS have measured the pairs: the rows split into
+ * when the list, the rows or the thread count changed, and again after
+ * PRIOR_STEPS (a guessed split) or RESPLIT_STEPS steps: the rows split into
  * nt contiguous ranges of owner blocks of equal pair cost (block_pair_cost,
  * summed over the last list's steps), then each pair listed, in list order,
  * for the thread of its i and for the thread of its j. Returns 0 or
@@ -1266,7 +1269,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   size_t n = a->n, np = a->n_pairs;
   const size_t n_blocks = (n + ((size_t)1 << OWNER_SHIFT) - 1) >> OWNER_SHIFT;
   if (o->version == a->pairs_version && o->n == n && o->np == np && o->threads == nt &&
-      !(o->from_prior && o->list_steps >= PRIOR_STEPS))
+      o->list_steps < (o->from_prior ? PRIOR_STEPS : RESPLIT_STEPS))
     return 0;
   o->version = 0; /* until complete */
   if (o->cap_threads < nt + 1) {
@@ -1312,7 +1315,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
       o->block_cost_max = cost[c] > o->block_cost_max ? cost[c] : o->block_cost_max;
     }
   }
-  /* the new list's costs are summed from its first step */
+  /* the new split's costs are summed from its first step */
   for (size_t c = 0; c < n_blocks; c++)
     cost[c] = 0.0;
   o->list_steps = 0;

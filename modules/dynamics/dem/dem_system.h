@@ -97,7 +97,8 @@ typedef struct sd_dem_arrays {
  * by their counts (pairs read, a skipped pair a quarter), summed over the
  * steps, so that one noisy step cannot skew a split kept for hundreds of
  * steps. With no list measured yet, the blocks' counts of pair ends stand
- * for their time, and the split is made again after PRIOR_STEPS steps. */
+ * for their time. A split is made again after PRIOR_STEPS steps (a guess)
+ * or RESPLIT_STEPS steps (measured), also within one list. */
 typedef struct sd_dem_owned {
   uint64_t version;        /* the pair list these were made for (0: none) */
   size_t n, np, threads;   /* and its rows, pairs, threads */
@@ -113,7 +114,7 @@ typedef struct sd_dem_owned {
   double *share_cost;      /* threads: the cost the split gave each range */
   double block_cost_max;   /* the largest block cost the split was made from */
   int from_prior;          /* the split is from pair counts, not from measured costs */
-  size_t list_steps;       /* steps made with this split */
+  size_t list_steps;       /* steps made with this split (a list may have several) */
   double *pair_seconds;    /* threads: the last step's pair time of each range (s) */
   /* over all threaded steps: the slowest range's pair time and the mean
    * range's, summed (s): their ratio is the pairs' balance (1: no wait) */
