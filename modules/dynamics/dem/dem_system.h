@@ -93,10 +93,10 @@ typedef struct sd_dem_arrays {
  * and nothing is summed afterwards. The tangential spring of a shared pair
  * is read by both and written, after a barrier, by the owner of its i (from
  * defer_*). The ranges have equal pair time as measured over all the steps
- * of the last list: each range's time per step shared out over its blocks
- * by their counts (pairs read, a skipped pair a quarter), summed over the
- * steps, so that one noisy step cannot skew a split kept for hundreds of
- * steps. With no list measured yet, the blocks' counts of pair ends stand
+ * since the last split: each range's time per step shared out over its
+ * blocks by their counts (pairs read, a skipped pair a quarter), summed over
+ * the steps, so that one noisy step cannot skew a split kept for hundreds of
+ * steps. With nothing measured yet, the blocks' counts of pair ends stand
  * for their time. A split is made again after PRIOR_STEPS steps (a guess)
  * or RESPLIT_STEPS steps (measured), also within one list. */
 typedef struct sd_dem_owned {
@@ -109,7 +109,7 @@ typedef struct sd_dem_owned {
   size_t *defer_n;         /* threads: springs deferred in this step */
   size_t *defer_q;         /* pair of each deferred spring */
   double *defer_h;         /* 3 per deferred spring */
-  double *block_pair_cost; /* per owner block: pair time (s) summed over this list's steps */
+  double *block_pair_cost; /* per owner block: pair time (s) summed since the last split */
   double *block_step_cost; /* per owner block: this step's count (pairs read, skips 1/4) */
   double *share_cost;      /* threads: the cost the split gave each range */
   double block_cost_max;   /* the largest block cost the split was made from */
