@@ -1269,7 +1269,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   size_t n = a->n, np = a->n_pairs;
   const size_t n_blocks = (n + ((size_t)1 << OWNER_SHIFT) - 1) >> OWNER_SHIFT;
   if (o->version == a->pairs_version && o->n == n && o->np == np && o->threads == nt &&
-      o->list_steps < (o->from_prior ? PRIOR_STEPS : RESPLIT_STEPS))
+      o->split_steps < (o->from_prior ? PRIOR_STEPS : RESPLIT_STEPS))
     return 0;
   o->version = 0; /* until complete */
   if (o->cap_threads < nt + 1) {
@@ -1293,7 +1293,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   if (o->n == n)
     for (size_t c = 0; c < n_blocks; c++)
       measured += cost[c];
-  o->from_prior = o->n != n || o->list_steps == 0 || !(measured > 0.0);
+  o->from_prior = o->n != n || !(measured > 0.0);
   if (o->from_prior) {
     /* other rows, or nothing measured yet: each block's count of pair ends
      * stands for its time (rows split evenly instead left one thread ~20
@@ -1318,7 +1318,7 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   /* the new split's costs are summed from its first step */
   for (size_t c = 0; c < n_blocks; c++)
     cost[c] = 0.0;
-  o->list_steps = 0;
+  o->split_steps = 0;
   size_t *owner = malloc((n_blocks ? n_blocks : 1) * sizeof *owner);
   if (!owner)
     return SLSDEM_ERR_NOMEM;
@@ -1677,7 +1677,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         o->defer_n[t] = sink.n_defer;
         o->pair_seconds[t] = wall_seconds() - t0;
         /* the range's pair time shared out over its blocks by their counts,
-         * summed over the list's steps: the next split's costs */
+         * summed since the last split: the next split's costs */
         double count = 0.0;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           count += step_cost[c];
@@ -1700,7 +1700,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         }
         o->pair_seconds_slowest += slowest;
         o->pair_seconds_mean += sum / (double)nthreads;
-        o->list_steps++;
+        o->split_steps++;
       }
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
         if (hist_on)

@@ -114,7 +114,7 @@ typedef struct sd_dem_owned {
   double *share_cost;      /* threads: the cost the split gave each range */
   double block_cost_max;   /* the largest block cost the split was made from */
   int from_prior;          /* the split is from pair counts, not from measured costs */
-  size_t list_steps;       /* steps made with this split (a list may have several) */
+  size_t split_steps;      /* steps made with this split (a list may have several) */
   double *pair_seconds;    /* threads: the last step's pair time of each range (s) */
   /* over all threaded steps: the slowest range's pair time and the mean
    * range's, summed (s): their ratio is the pairs' balance (1: no wait) */
