@@ -664,6 +664,9 @@ static int dem_finish(void *self, const slsdem_host *host) {
   if (own->pair_seconds_mean > 0.0) /* threads owned rows in some step */
     host->metric_set(ctx, "thread_pair_balance", own->pair_seconds_slowest / own->pair_seconds_mean,
                      "1");
+  if (own->finish_seconds_mean > 0.0)
+    host->metric_set(ctx, "thread_finish_balance",
+                     own->finish_seconds_slowest / own->finish_seconds_mean, "1");
   host->metric_set(ctx, "particles", (double)host->particle_count(ctx), "1");
   host->metric_set(ctx, "removed", (double)m->removed, "1");
   host->metric_set(ctx, "kinetic_energy_per_particle", m->last_ke, "J");

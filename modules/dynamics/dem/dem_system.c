@@ -95,6 +95,7 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->block_step_cost);
   free(o->pair_seconds);
   free(o->share_cost);
+  free(o->finish_seconds);
   memset(s, 0, sizeof *s);
 }
 
@@ -1278,7 +1279,8 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
         room((void **)&o->defer_start, nt + 1, sizeof(size_t)) ||
         room((void **)&o->defer_n, nt + 1, sizeof(size_t)) ||
         room((void **)&o->pair_seconds, nt + 1, sizeof(double)) ||
-        room((void **)&o->share_cost, nt + 1, sizeof(double)))
+        room((void **)&o->share_cost, nt + 1, sizeof(double)) ||
+        room((void **)&o->finish_seconds, nt + 1, sizeof(double)))
       return SLSDEM_ERR_NOMEM;
     o->cap_threads = nt + 1;
   }
@@ -1711,14 +1713,25 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
             a->hy[q] = h[1];
             a->hz[q] = h[2];
           }
+        double share = 0.0;
         for (size_t c = row_bounds[t]; c < row_bounds[t + 1]; c++) {
           size_t r1 = chunk_end(c, n);
           double t0 = wall_seconds();
           finish_rows(&fc, c * ROW_CHUNK, r1, &chunks[c]);
           s->row_work[c] = wall_seconds() - t0; /* the next step's shares */
+          share += s->row_work[c];
         }
+        o->finish_seconds[t] = share;
       }
     }
+    /* the wait at the region's end, for the balance metric */
+    double slowest = 0.0, sum = 0.0;
+    for (size_t t = 0; t < (size_t)nthreads; t++) {
+      slowest = o->finish_seconds[t] > slowest ? o->finish_seconds[t] : slowest;
+      sum += o->finish_seconds[t];
+    }
+    o->finish_seconds_slowest += slowest;
+    o->finish_seconds_mean += sum / (double)nthreads;
   } else if (par_particles) {
 #pragma omp parallel num_threads(nthreads)
     {

@@ -119,6 +119,9 @@ typedef struct sd_dem_owned {
   /* over all threaded steps: the slowest range's pair time and the mean
    * range's, summed (s): their ratio is the pairs' balance (1: no wait) */
   double pair_seconds_slowest, pair_seconds_mean;
+  /* the same for the pass after the pairs (its own ranges, row_bounds) */
+  double *finish_seconds; /* threads: the last step's time of each range (s) */
+  double finish_seconds_slowest, finish_seconds_mean;
   size_t cap_entries, cap_defer, cap_threads, cap_blocks;
 } sd_dem_owned;
 

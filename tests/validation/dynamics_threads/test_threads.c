@@ -18,7 +18,7 @@
 /* The split of the owned rows at the end of a run (threads owning rows). */
 typedef struct split_seen {
   int owned, from_prior;
-  double share_cost[2], block_cost_max, balance_seconds;
+  double share_cost[2], block_cost_max, balance_seconds, finish_balance_seconds;
 } split_seen;
 
 static void run(int threads, int continuous, int law, int slots, size_t *n_out, double **state,
@@ -71,6 +71,7 @@ static void run(int threads, int continuous, int law, int slots, size_t *n_out, 
     split->share_cost[1] = o->share_cost[1];
     split->block_cost_max = o->block_cost_max;
     split->balance_seconds = o->pair_seconds_slowest / o->pair_seconds_mean;
+    split->finish_balance_seconds = o->finish_seconds_slowest / o->finish_seconds_mean;
   }
   printf("law %d, %d thread(s)%s, rows %s: %zu grains, %zu pairs listed, %lld contacts at the "
          "end\n",
@@ -104,12 +105,14 @@ int main(void) {
     if (p2.owned) {
       double gap = fabs(p2.share_cost[0] - p2.share_cost[1]);
       printf("law %d: owned ranges of pair cost %.6g and %.6g (largest block %.6g), pair time "
-             "slowest over mean %.3f\n",
-             law, p2.share_cost[0], p2.share_cost[1], p2.block_cost_max, p2.balance_seconds);
+             "slowest over mean %.3f, the pass after them %.3f\n",
+             law, p2.share_cost[0], p2.share_cost[1], p2.block_cost_max, p2.balance_seconds,
+             p2.finish_balance_seconds);
       CHECK(!p2.from_prior);
       CHECK(p2.share_cost[0] > 0.0 && p2.share_cost[1] > 0.0);
       CHECK(gap <= p2.block_cost_max);
       CHECK(p2.balance_seconds >= 1.0 && isfinite(p2.balance_seconds));
+      CHECK(p2.finish_balance_seconds >= 1.0 && isfinite(p2.finish_balance_seconds));
     }
     CHECK(n1 == n2 && n1 == n3 && n1 == n4);
     int d12 = count_differences(s1, s2, 12 * n1), d13 = count_differences(s1, s3, 12 * n1),
