@@ -1251,6 +1251,18 @@ static int room(void **p, size_t n, size_t size) {
   return 0;
 }
 
+/* Adds the slowest of the nt ranges' times and their mean to the sums of
+ * a balance metric (sd_dem_owned). */
+static void add_balance(const double *seconds, size_t nt, double *slowest_sum, double *mean_sum) {
+  double slowest = 0.0, sum = 0.0;
+  for (size_t t = 0; t < nt; t++) {
+    slowest = seconds[t] > slowest ? seconds[t] : slowest;
+    sum += seconds[t];
+  }
+  *slowest_sum += slowest;
+  *mean_sum += sum / (double)nt;
+}
+
 /* Steps after which a split is made again from the times its steps
  * measured, also within one pair list: soon after a guess from the pair
  * counts, and then every RESPLIT_STEPS (a settled bed keeps a list for ~900
@@ -1695,13 +1707,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
 #pragma omp master
       {
         /* the wait at that barrier, for the balance metric */
-        double slowest = 0.0, sum = 0.0;
-        for (size_t t = 0; t < (size_t)nthreads; t++) {
-          slowest = o->pair_seconds[t] > slowest ? o->pair_seconds[t] : slowest;
-          sum += o->pair_seconds[t];
-        }
-        o->pair_seconds_slowest += slowest;
-        o->pair_seconds_mean += sum / (double)nthreads;
+        add_balance(o->pair_seconds, (size_t)nthreads, &o->pair_seconds_slowest,
+                    &o->pair_seconds_mean);
         o->split_steps++;
       }
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
@@ -1725,13 +1732,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       }
     }
     /* the wait at the region's end, for the balance metric */
-    double slowest = 0.0, sum = 0.0;
-    for (size_t t = 0; t < (size_t)nthreads; t++) {
-      slowest = o->finish_seconds[t] > slowest ? o->finish_seconds[t] : slowest;
-      sum += o->finish_seconds[t];
-    }
-    o->finish_seconds_slowest += slowest;
-    o->finish_seconds_mean += sum / (double)nthreads;
+    add_balance(o->finish_seconds, (size_t)nthreads, &o->finish_seconds_slowest,
+                &o->finish_seconds_mean);
   } else if (par_particles) {
 #pragma omp parallel num_threads(nthreads)
     {
