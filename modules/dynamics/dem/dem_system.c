@@ -7,6 +7,7 @@
 #include <slsdem/errors.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -1232,13 +1233,18 @@ static inline size_t chunk_end(size_t c, size_t n) {
   return (c + 1) * ROW_CHUNK < n ? (c + 1) * ROW_CHUNK : n;
 }
 
-/* Seconds on a clock shared by the threads (for their shares only: the
- * results never depend on it). */
+/* Seconds on a clock shared by the threads (for their shares and the
+ * balance metrics only: the results never depend on it). Without OpenMP the
+ * shares are run one after the other, and still timed, so that the splits
+ * and metrics behave the same. */
 static inline double wall_seconds(void) {
 #ifdef _OPENMP
   return omp_get_wtime();
 #else
-  return 0.0;
+  struct timespec ts;
+  if (timespec_get(&ts, TIME_UTC) != TIME_UTC)
+    return 0.0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 #endif
 }
 
