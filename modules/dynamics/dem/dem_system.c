@@ -1279,10 +1279,10 @@ enum { PRIOR_STEPS = 8, RESPLIT_STEPS = 256 };
 /* The threads' own rows and pairs for this pair list (sd_dem_owned), made
  * when the list, the rows or the thread count changed, and again after
  * PRIOR_STEPS (a guessed split) or RESPLIT_STEPS steps: the rows split into
- * nt contiguous ranges of owner blocks of equal pair cost (block_pair_cost,
- * summed over the steps since the last split), then each pair listed, in list order,
- * for the thread of its i and for the thread of its j. Returns 0 or
- * SLSDEM_ERR_NOMEM. */
+ * nt contiguous ranges of owner blocks of equal pair time (block_pair_cost,
+ * summed over the steps since the last split), then each pair listed, in
+ * list order, for the thread of its i and for the thread of its j. Returns 0
+ * or SLSDEM_ERR_NOMEM. */
 static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   sd_dem_owned *o = &s->owned;
   size_t n = a->n, np = a->n_pairs;

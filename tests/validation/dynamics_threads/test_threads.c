@@ -98,8 +98,9 @@ int main(void) {
     run(1, 1, law, 0, &n3, &s3, &r3, &p3);
     run(2, 0, law, 1, &n4, &s4, &r4, &p4);
     /* the owned rows (Hertz, with a pairs_version): the ranges split from the
-     * pairs counted over the list's steps, not from the first guess, and
-     * apart by at most one block's cost (the split is contiguous in blocks) */
+     * pair times measured since the last split, not from the first guess
+     * (pair counts), and apart by at most one block's cost (the split is
+     * contiguous in blocks) */
     CHECK(!p1.owned && !p3.owned && !p4.owned);
     CHECK(p2.owned == (law == SD_DEM_HERTZ));
     if (p2.owned) {
