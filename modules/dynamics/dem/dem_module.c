@@ -64,6 +64,10 @@ typedef struct dem_module {
    * sums since the start or restart of the run (not checkpointed) */
   int64_t census_interval;
   sd_dem_census census;
+  /* multi-rate steps (sd_dem_step_rates): sub-steps of the fine rows, 1: off */
+  int substeps;
+  double fine_steps;       /* sum over steps of the rows that took the fine sub-steps */
+  sd_dem_rates last_rates; /* the last step's slow-pair inputs to the proposal */
 } dem_module;
 
 static const slsdem_param_spec dem_params[] = {
@@ -139,6 +143,11 @@ static const slsdem_param_spec dem_params[] = {
      "the next rebuild (the same bits)"},
     {"freeze_interval", SLSDEM_PARAM_INT, "1000", 1, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
      "steps between re-evaluations of the frozen set"},
+    {"multirate", SLSDEM_PARAM_INT, "1", 1, 64, SLSDEM_PARAM_RANGED, NULL, "sub-steps",
+     "multi-rate steps (r-RESPA split by pair; module README, \"Multi-rate steps\"): grains "
+     "whose contacts or closing pairs need the adaptive step take this many sub-steps per step, "
+     "the rest one step this many times longer, as long as their own contacts allow it; 1: one "
+     "rate. Adaptive steps, one thread, the Hertz law without rolling resistance"},
     {"census_interval", SLSDEM_PARAM_INT, "0", 0, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
      "diagnostic: every this many steps, the step each moving grain would need on its own "
      "(the adaptive rule on its contacts, closing pairs, walls and travel); the metrics "
@@ -174,6 +183,9 @@ static const slsdem_field_spec dem_fields[] = {
     {"dynamics.dem.frozen", SLSDEM_FIELD_INT32, 1, "1", SLSDEM_CREATE,
      SLSDEM_FIELD_CHECKPOINT | SLSDEM_FIELD_OUTPUT, 0.0,
      "1: deep and at rest, not integrated (freeze_depth)"},
+    {"dynamics.dem.rate_class", SLSDEM_FIELD_INT32, 1, "1", SLSDEM_CREATE, 0, 0.0,
+     "multi-rate steps: bit 0 fine in the last step, bit 1 fine in the next one (checkpointed "
+     "in the module's state, with the fine step they refer to)"},
 };
 
 static const slsdem_field_spec dem_pair_fields[] = {
@@ -228,6 +240,7 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->coast_builds = -1;
   m->coast_reach = host->param_real(ctx, "coast_reach");
   m->census_interval = host->param_int(ctx, "census_interval");
+  m->substeps = (int)host->param_int(ctx, "multirate");
   md->blade = host->param_bool(ctx, "blade");
   md->blade_v = host->param_real(ctx, "blade_speed");
   md->blade_z = host->param_real(ctx, "blade_height");
@@ -292,6 +305,22 @@ static int dem_create(const slsdem_host *host, void **self) {
   }
   md->tangential = md->tangential && any_friction;
   md->rolling = md->rolling && any_rolling;
+  if (m->substeps > 1) {
+    const char *why = md->threads > 1           ? "it runs on one thread"
+                      : md->law != SD_DEM_HERTZ ? "it supports the Hertz law only"
+                      : md->rolling             ? "it does not support rolling resistance"
+                      : !m->adaptive            ? "it needs adaptive steps"
+                                                : NULL;
+    if (why) {
+      char detail[160];
+      snprintf(detail, sizeof detail, "multirate: %d asks for multi-rate steps, but %s",
+               m->substeps, why);
+      host->report(ctx, SLSDEM_ERR_INVALID, "multi-rate steps cannot run this model", detail,
+                   "set multirate: 1, or run with --threads 1, law: hertz, rolling: false and "
+                   "step: adaptive");
+      return SLSDEM_ERR_INVALID;
+    }
+  }
   int rc = sd_dem_model_prepare(md);
   if (rc) {
     host->report(ctx, rc, "restitution not reachable with Tsuji damping",
@@ -354,23 +383,43 @@ static void refresh_radii(dem_module *m, const sd_dem_arrays *a) {
   m->rmin_n = (slsdem_index)a->n;
 }
 
-/* Adaptive step from the last step's report (O(materials)). */
+/* The adaptive rule's bound from contacts and closing pairs: contacts
+ * (count) whose largest speed is contact_speed, closing pairs whose largest
+ * closing speed is approach_speed and shortest time to contact approach_time. */
+static double contact_rule(const dem_module *m, long long contacts, double contact_speed,
+                           double approach_speed, double approach_time) {
+  const sd_dem_model *md = &m->model;
+  const double fc = m->fraction_collision;
+  const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
+  double dt = INFINITY;
+  /* contacts: the collision time at the speed their energy stands for */
+  if (contacts > 0)
+    dt = sd_dem_stable_dt_for(md, m->rmin, fmax(contact_speed, 1e-12), fc, fr);
+  /* closing pairs: either the gap does not close within the step, or the
+   * step resolves the impact it leads to. The gaps were measured at the start
+   * of the last step: that step's drift has closed them by last_dt since. */
+  if (approach_speed > 0.0)
+    dt = fmin(dt,
+              sd_dem_closing_dt(md, m->rmin, approach_time - m->last_dt, approach_speed, fc, fr));
+  return dt;
+}
+
+/* Adaptive step from the last step's report (O(materials)). Multi-rate
+ * steps: the step is substeps times the rule over all pairs (so that the
+ * fine sub-steps follow it) and at most the rule over the slow pairs. */
 static double adaptive_dt(const dem_module *m) {
   const sd_dem_model *md = &m->model;
   const sd_dem_report *r = &m->last;
   const double fc = m->fraction_collision;
   const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
-  double dt = INFINITY;
-  /* contacts: the collision time at the speed their energy stands for */
-  if (r->contacts > 0)
-    dt = sd_dem_stable_dt_for(md, m->rmin, fmax(r->contact_speed, 1e-12), fc, fr);
-  /* closing pairs: either the gap does not close within the step, or the
-   * step resolves the impact it leads to. The gaps were measured at the start
-   * of the last step: that step's drift has closed them by last_dt since. */
-  if (r->approach_speed > 0.0) {
-    dt = fmin(dt, sd_dem_closing_dt(md, m->rmin, r->approach_time - m->last_dt, r->approach_speed,
-                                    fc, fr));
-  }
+  double dt = contact_rule(m, r->contacts, r->contact_speed, r->approach_speed, r->approach_time);
+  if (m->substeps > 1)
+    /* the slow closing pairs are not asked: the rule pairs the largest
+     * closing speed with the shortest time to contact, which two different
+     * pairs may hold, and the classes already hold every pair that closes
+     * fast and soon among the fine ones */
+    dt = fmin(m->substeps * dt, contact_rule(m, m->last_rates.slow_contacts,
+                                             m->last_rates.slow_contact_speed, 0.0, INFINITY));
   if (md->blade && md->blade_v > 0.0)
     dt = fmin(dt, sd_dem_stable_dt_for(md, m->rmin, md->blade_v, fc, fr));
   /* travel per step: the neighbour list must see every pair before it closes */
@@ -436,6 +485,39 @@ static int dem_event(void *self, const slsdem_host *host, const slsdem_event *ev
   return SLSDEM_OK;
 }
 
+/* The classes and thresholds of a multi-rate step of length dt: a pair is
+ * slow in the next step only if its own need (the adaptive rule on it alone)
+ * is at least 1.25 dt, more than that step can grow to (1.2 dt). Its contact
+ * need falls with its speed, so the bound is a speed (found by bisection on
+ * the rule: it may be capped by the Rayleigh time). */
+static int rate_classes(dem_module *m, const slsdem_host *host, double dt, sd_dem_rates *r) {
+  const double fc = m->fraction_collision;
+  const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
+  const double need = 1.25 * dt;
+  r->substeps = m->substeps;
+  r->classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
+  if (!r->classes)
+    return SLSDEM_ERR_INTERNAL;
+  double lo = 1e-12, hi = 1e6; /* m/s */
+  if (sd_dem_stable_dt_for(&m->model, m->rmin, lo, fc, fr) < need)
+    hi = lo; /* every contact needs the fine step */
+  else if (sd_dem_stable_dt_for(&m->model, m->rmin, hi, fc, fr) >= need)
+    lo = hi;
+  else
+    for (int it = 0; it < 100 && hi > lo * (1.0 + 1e-6); it++) {
+      double mid = sqrt(lo * hi);
+      if (sd_dem_stable_dt_for(&m->model, m->rmin, mid, fc, fr) >= need)
+        lo = mid;
+      else
+        hi = mid;
+    }
+  r->v_threshold = lo;
+  /* a closing pair's need is the longer of half its time to contact (from
+   * the next step's start, dt later) and the impact's */
+  r->gap_time = 2.0 * need + dt;
+  return 0;
+}
+
 static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *step) {
   dem_module *m = self;
   slsdem_host_ctx *ctx = host->ctx;
@@ -482,12 +564,23 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     a.coast = m->coast_rows;
   }
   sd_dem_report rep;
-  int rc = sd_dem_step(&m->model, &a, &m->scratch, step->dt, 0, &rep);
+  int rc;
+  if (m->substeps > 1) {
+    sd_dem_rates *rates = &m->last_rates;
+    rc = rate_classes(m, host, step->dt, rates);
+    if (rc == 0)
+      rc = sd_dem_step_rates(&m->model, &a, &m->scratch, step->dt, rates, 0, &rep);
+  } else
+    rc = sd_dem_step(&m->model, &a, &m->scratch, step->dt, 0, &rep);
   if (rc) {
     host->report(ctx, rc, "out of memory in the contact loop", NULL, NULL);
     return rc;
   }
   m->steps++;
+  if (m->substeps > 1) {
+    m->particle_steps += (double)(m->substeps - 1) * (double)m->last_rates.n_fine;
+    m->fine_steps += (double)m->last_rates.n_fine;
+  }
   m->particle_steps += (double)rep.n_moving;
   m->coasting_steps += (double)rep.n_coasting;
   m->coast_moved += step->dt * rep.max_drift_speed;
@@ -614,7 +707,20 @@ static int dem_save(void *self, const slsdem_host *host) {
   s.last = m->last;
   s.last_dt = m->last_dt;
   s.coasting_steps = m->coasting_steps;
-  return host->state_write(host->ctx, "state", &s, sizeof s);
+  int rc = host->state_write(host->ctx, "state", &s, sizeof s);
+  if (rc == 0 && m->substeps > 1) {
+    /* the rows' rate classes and the fine step they refer to: a restart
+     * kicks every row as the run would have */
+    const sd_dem_rates *lr = &m->last_rates;
+    double rates[6] = {m->scratch.dt_fine_prev, m->fine_steps,          lr->slow_contact_speed,
+                       lr->slow_approach_speed, lr->slow_approach_time, (double)lr->slow_contacts};
+    size_t n = (size_t)host->particle_count(host->ctx);
+    const int32_t *classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
+    rc = host->state_write(host->ctx, "rates", rates, sizeof rates);
+    if (rc == 0 && n > 0 && classes)
+      rc = host->state_write(host->ctx, "rate_classes", classes, n * sizeof *classes);
+  }
+  return rc;
 }
 
 static int dem_load(void *self, const slsdem_host *host) {
@@ -649,6 +755,28 @@ static int dem_load(void *self, const slsdem_host *host) {
     m->frozen_now = 0;
   }
   m->coasting_steps = s.coasting_steps;
+  int32_t *classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
+  size_t n = (size_t)host->particle_count(host->ctx);
+  double rates[6];
+  if (classes)
+    memset(classes, 0, n * sizeof *classes);
+  /* a checkpoint of a one-rate run has no classes: every row starts coarse,
+   * as in a first step, and every pair counts as slow for the proposal */
+  m->last_rates.slow_contact_speed = m->last.contact_speed;
+  m->last_rates.slow_approach_speed = m->last.approach_speed;
+  m->last_rates.slow_approach_time = m->last.approach_time;
+  m->last_rates.slow_contacts = m->last.contacts;
+  if (m->substeps > 1 && host->state_read(host->ctx, "rates", rates, sizeof rates) == 0) {
+    m->scratch.dt_fine_prev = rates[0];
+    m->fine_steps = rates[1];
+    m->last_rates.slow_contact_speed = rates[2];
+    m->last_rates.slow_approach_speed = rates[3];
+    m->last_rates.slow_approach_time = rates[4];
+    m->last_rates.slow_contacts = (long long)rates[5];
+    if (classes && n > 0 &&
+        host->state_read(host->ctx, "rate_classes", classes, n * sizeof *classes) != 0)
+      memset(classes, 0, n * sizeof *classes);
+  }
   return 0;
 }
 
@@ -658,6 +786,8 @@ static int dem_finish(void *self, const slsdem_host *host) {
   host->metric_set(ctx, "steps", (double)m->steps, "1");
   host->metric_set(ctx, "particle_steps", m->particle_steps, "1");
   host->metric_set(ctx, "coasting_steps", m->coasting_steps, "1");
+  if (m->substeps > 1)
+    host->metric_set(ctx, "fine_steps", m->fine_steps, "1");
   if (m->coast_breaks > 0.0)
     host->metric_set(ctx, "coast_breaks", m->coast_breaks, "1");
   const sd_dem_owned *own = &m->scratch.owned;

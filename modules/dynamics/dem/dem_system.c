@@ -97,6 +97,13 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->pair_seconds);
   free(o->share_cost);
   free(o->finish_seconds);
+  free(s->acc_prev);
+  free(s->acc_now);
+  free(s->rate_prev);
+  free(s->rate_now);
+  free(s->rate_mark);
+  free(s->fast_pairs);
+  free(s->fine_rows);
   memset(s, 0, sizeof *s);
 }
 
@@ -307,13 +314,7 @@ static inline const contact_consts *memo_consts(const sd_dem_model *m, pair_memo
   return &memo->k;
 }
 
-typedef struct step_stats {
-  double max_ov;     /* overlap / smaller radius */
-  double v_eq2;      /* max over contacts of vn^2 + 2 E_normal / m* */
-  double approach_v; /* max closing speed of listed pairs not in contact */
-  double approach_t; /* min gap / closing speed of those */
-  long long contacts;
-} step_stats;
+typedef sd_dem_stats step_stats;
 
 static inline void stats_init(step_stats *st) {
   st->max_ov = 0.0;
@@ -510,19 +511,15 @@ static inline int coast_prepare(const sd_dem_model *m, const sd_dem_arrays *a, s
 
 /* Gravity, walls and blade of particle i into F (force, torque); fills its
  * packed row. Returns the elastic energy stored in its wall contacts. */
+static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i, double *P,
+                                 double *F, step_stats *st);
+
 static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
                                       double half_prev, int rot, double *P, double *F,
                                       step_stats *st) {
-  double *pk = P + PK * i, *fk = F + FK * i;
+  double *pk = P + PK * i;
   double ri = a->r[i];
   double mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
-  pk[0] = a->x[i];
-  pk[1] = a->y[i];
-  pk[2] = a->z[i];
-  pk[3] = ri;
-  pk[4] = mi;
-  pk[5] = (double)a->mat[i];
-  pk[6] = a->frozen && a->frozen[i] ? 1.0 : 0.0;
   double *v = pk + PK_VP;
   v[0] = a->vx[i] + half_prev * a->fx[i] * im;
   v[1] = a->vy[i] + half_prev * a->fy[i] * im;
@@ -534,6 +531,24 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
     v[5] = a->wz[i] + half_prev * a->tz[i] * ii;
   } else
     v[3] = v[4] = v[5] = 0.0;
+  return row_prepare(m, a, i, P, F, st);
+}
+
+/* The rest of particle_prepare, with the predicted velocity and spin already
+ * in the packed row. */
+static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i, double *P,
+                                 double *F, step_stats *st) {
+  double *pk = P + PK * i, *fk = F + FK * i;
+  double ri = a->r[i];
+  double mi = sd_dem_mass(m, ri, a->mat[i]);
+  pk[0] = a->x[i];
+  pk[1] = a->y[i];
+  pk[2] = a->z[i];
+  pk[3] = ri;
+  pk[4] = mi;
+  pk[5] = (double)a->mat[i];
+  pk[6] = a->frozen && a->frozen[i] ? 1.0 : 0.0;
+  const double *v = pk + PK_VP;
   /* scalars, not arrays: arrays stay on the stack and their reload as one
    * 16-byte load after two 8-byte stores stalls (no store forwarding) */
   double f0 = mi * m->gravity[0], f1 = mi * m->gravity[1], f2 = mi * m->gravity[2];
@@ -723,6 +738,7 @@ typedef struct contact_block {
   int n;
   size_t q[CB], i[CB], j[CB];
   unsigned char side[CB]; /* 1: add the result into i, 2: into j (3: both) */
+  unsigned char rate[CB]; /* multi-rate steps: 1 fast in the last step, 2 fast in this one */
   /* in */
   double dx[CB], dy[CB], dz[CB], d2[CB], ri[CB], rj[CB];
   double kn[CB], cn[CB], kt[CB], ct[CB], mu[CB], ms[CB];
@@ -882,6 +898,43 @@ static contact_block_fn contact_block_select(void) {
   return contact_block_default;
 }
 
+/* Multi-rate steps (sd_dem_step_rates): what the pair loop and the passes
+ * need to split the forces by rate and to classify the next step. A pair is
+ * fast in a step when both its rows are fine in it. */
+typedef struct rate_ctx {
+  const uint8_t *prev, *now; /* per row: fine in the last step, in this one */
+  uint8_t *mark;             /* per row: fine in the next step (set here) */
+  double *acc_prev,
+      *acc_now;         /* per row (FK): the part of its force fast in the last step, in this */
+  double v_thr, v_thr2; /* a contact or closing pair faster than this is fast next step */
+  double gap_time;      /* and a closing pair whose gap closes within this */
+  double hist_ratio;    /* h / dt of the last step: the slip of its fast pairs */
+  step_stats *fast;     /* the stats of fast pairs and fine rows (st: the slow ones) */
+  uint64_t *fast_pairs; /* listed pairs fast in this step, in list order */
+  size_t n_fast;
+} rate_ctx;
+
+/* A contact of speed^2 v_eq2, or a pair closing at dot / d (d^2 = d2) across
+ * gap d - rs, that the next step must take at the fine rate. */
+static inline int rate_contact_fast(const rate_ctx *mr, double v_eq2) { return v_eq2 > mr->v_thr2; }
+
+static inline int rate_closing_fast(const rate_ctx *mr, double dot, double d2, double rs) {
+  if (!(dot > 0.0) || !(dot * dot > mr->v_thr2 * d2))
+    return 0;
+  double d = sqrt(d2);
+  return (d - rs) * d < mr->gap_time * dot;
+}
+
+/* Adds a pair's result o on row r (on_i: as its i, else as its j) into the
+ * rate accumulators whose class the pair has (rate: 1 fast last step, 2 now). */
+static inline void rate_add(const rate_ctx *mr, size_t r, unsigned rate, const double o[9],
+                            int on_i, int rot) {
+  if (rate & 1u)
+    (on_i ? add_on_i : add_on_j)(mr->acc_prev, r, o, rot);
+  if (rate & 2u)
+    (on_i ? add_on_i : add_on_j)(mr->acc_now, r, o, rot);
+}
+
 /* Where the pair results go: summed into the particle accumulators in list
  * order (one thread, or each thread into its own rows: sd_dem_owned), or
  * stored in per-pair slots (threads). */
@@ -916,7 +969,7 @@ static inline void spring_store(sd_dem_arrays *a, pair_sink *sink, size_t q, uns
 
 static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_fn fn,
                         sd_dem_arrays *a, int rot, int hist_on, double dt_hist, pair_sink *sink,
-                        step_stats *st) {
+                        step_stats *st, const rate_ctx *mr) {
   if (b->n == 0)
     return;
   fn(b, m->clamp, rot, hist_on, dt_hist);
@@ -927,14 +980,25 @@ static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_f
     if (hist_on)
       spring_store(a, sink, q, side, b->hx[k], b->hy[k], b->hz[k]);
     counted += side & 1u; /* a shared pair counts once */
-    if (b->veq2[k] > st->v_eq2)
-      st->v_eq2 = b->veq2[k];
-    if (b->ov[k] > st->max_ov)
-      st->max_ov = b->ov[k];
+    step_stats *sp = st;
+    if (mr) {
+      if (b->rate[k] & 2u)
+        sp = mr->fast;
+      if (rate_contact_fast(mr, b->veq2[k]))
+        mr->mark[b->i[k]] = mr->mark[b->j[k]] = 1;
+    }
+    if (b->veq2[k] > sp->v_eq2)
+      sp->v_eq2 = b->veq2[k];
+    if (b->ov[k] > sp->max_ov)
+      sp->max_ov = b->ov[k];
     double o[9] = {b->fx[k],  b->fy[k],  b->fz[k],  b->tix[k], b->tiy[k],
                    b->tiz[k], b->tjx[k], b->tjy[k], b->tjz[k]};
     if (!rot)
       o[3] = o[4] = o[5] = o[6] = o[7] = o[8] = 0.0;
+    if (mr && b->rate[k]) {
+      rate_add(mr, b->i[k], b->rate[k], o, 1, rot);
+      rate_add(mr, b->j[k], b->rate[k], o, 0, rot);
+    }
     if (sink->F) {
       if (side & 1u) {
         add_on_i(sink->F, b->i[k], o, rot);
@@ -973,7 +1037,7 @@ static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3]
 static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double *P,
                           const uint64_t *list, size_t q0, size_t q1, double dt_hist, int rot,
                           contact_block_fn fn, contact_block *b, pair_sink *sink, step_stats *st,
-                          double *block_cost) {
+                          double *block_cost, rate_ctx *mr) {
   size_t skipped = 0;
   const int hist_on = a->hx != NULL;
   const uint8_t *coast = a->coast;
@@ -1018,6 +1082,15 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     double sep[3], d2 = row_separation(m, pi, pj, sep);
     double dx = sep[0], dy = sep[1], dz = sep[2];
     double ri = pi[3], rj = pj[3], rs = ri + rj;
+    unsigned rate = 0;
+    step_stats *sp = st;
+    if (mr) {
+      rate = (unsigned)(mr->prev[i] & mr->prev[j]) | (unsigned)(mr->now[i] & mr->now[j]) << 1;
+      if (rate & 2u) {
+        mr->fast_pairs[mr->n_fast++] = q;
+        sp = mr->fast;
+      }
+    }
     if (d2 >= rs * rs || d2 == 0.0) {
       if (!sink->F) {
         for (int c = 0; c < 9; c++)
@@ -1027,14 +1100,22 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       }
       if (hist_on && d2 >= rs * rs) /* contact lost: spring released */
         spring_store(a, sink, q, side, 0.0, 0.0, 0.0);
-      if (d2 > 0.0)
-        note_approach(st, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
+      if (d2 > 0.0) {
+        note_approach(sp, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
+        if (mr) {
+          const double *vi = pi + PK_VP, *vj = pj + PK_VP;
+          double dot = dx * (vi[0] - vj[0]) + dy * (vi[1] - vj[1]) + dz * (vi[2] - vj[2]);
+          if (rate_closing_fast(mr, dot, d2, rs))
+            mr->mark[i] = mr->mark[j] = 1;
+        }
+      }
       continue;
     }
     (void)memo_consts(m, &memo, pi, pj);
     int k = b->n++;
     b->q[k] = q;
     b->side[k] = (unsigned char)side;
+    b->rate[k] = (unsigned char)rate;
     b->i[k] = i;
     b->j[k] = j;
     b->dx[k] = dx;
@@ -1057,12 +1138,17 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       double ui[6], uj[6];
       half_step_motion(a, i, rot, ui);
       half_step_motion(a, j, rot, uj);
+      if (rate & 1u) /* fast in the last step: it moved for h since, not dt */
+        for (int c = 0; c < 6; c++) {
+          ui[c] *= mr->hist_ratio;
+          uj[c] *= mr->hist_ratio;
+        }
       gather_motion(b->u, b->ui, b->uj, k, ui, uj, rot);
     }
     if (b->n == CB)
-      block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
+      block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st, mr);
   }
-  block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st);
+  block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st, mr);
   if (block_cost && cost_block != SIZE_MAX)
     block_cost[cost_block] += cost_sum;
   return q1 - q0 - skipped; /* the pairs whose rows were read */
@@ -1109,8 +1195,12 @@ static inline void store_force(sd_dem_arrays *a, size_t i, const double *fk, int
 
 static inline __attribute__((always_inline)) row_sums
 kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, const double *fk,
-           double half_prev, double h, double dt, int rot, int energies, double g_norm, int store_f,
-           int spin) {
+           const double *fk_close, const double *fk_open, double half_prev, double h, double dt,
+           int rot, int energies, double g_norm, int store_f, int spin) {
+  /* fk is the force stored and weighed against the weight; fk_close completes
+   * v_n and fk_open kicks it on (NULL: fk; multi-rate steps weigh the fast
+   * part of the force differently in the two halves) */
+  const double *fc = fk_close ? fk_close : fk, *fo = fk_open ? fk_open : fk;
   row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0};
   double mi = pk[4], im = 1.0 / mi;
   if (store_f)
@@ -1121,17 +1211,17 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
     double q = sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]) * im / g_norm;
     acc.fratio = q < 1.0 ? q : 1.0;
   }
-  double vx = a->vx[i] + half_prev * fk[0] * im;
-  double vy = a->vy[i] + half_prev * fk[1] * im;
-  double vz = a->vz[i] + half_prev * fk[2] * im;
+  double vx = a->vx[i] + half_prev * fc[0] * im;
+  double vy = a->vy[i] + half_prev * fc[1] * im;
+  double vz = a->vz[i] + half_prev * fc[2] * im;
   double v2 = vx * vx + vy * vy + vz * vz;
   acc.ke = 0.5 * mi * v2;
   acc.v2 = v2;
   if (energies)
     acc.gpe = -mi * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
-  vx += h * fk[0] * im;
-  vy += h * fk[1] * im;
-  vz += h * fk[2] * im;
+  vx += h * fo[0] * im;
+  vy += h * fo[1] * im;
+  vz += h * fo[2] * im;
   a->vx[i] = vx;
   a->vy[i] = vy;
   a->vz[i] = vz;
@@ -1153,15 +1243,15 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
     double ri = pk[3], ii = spin ? im / (0.4 * ri * ri) : 0.0;
     double wx = a->wx[i], wy = a->wy[i], wz = a->wz[i];
     if (spin) {
-      wx += half_prev * fk[3] * ii;
-      wy += half_prev * fk[4] * ii;
-      wz += half_prev * fk[5] * ii;
+      wx += half_prev * fc[3] * ii;
+      wy += half_prev * fc[4] * ii;
+      wz += half_prev * fc[5] * ii;
     }
     acc.ke_spin = 0.5 * mi * 0.4 * ri * ri * (wx * wx + wy * wy + wz * wz);
     if (spin) {
-      a->wx[i] = wx + h * fk[3] * ii;
-      a->wy[i] = wy + h * fk[4] * ii;
-      a->wz[i] = wz + h * fk[5] * ii;
+      a->wx[i] = wx + h * fo[3] * ii;
+      a->wy[i] = wy + h * fo[4] * ii;
+      a->wz[i] = wz + h * fo[5] * ii;
     }
   }
   return acc;
@@ -1405,6 +1495,7 @@ typedef struct chunk_sums chunk_sums;
 struct chunk_sums {
   pass_sums sum;
   step_stats pre;
+  step_stats pre_fast; /* multi-rate steps: of the rows fine in the next step */
   double pre_wall_e;
   size_t pre_breaks, moving, coasting;
 };
@@ -1412,6 +1503,7 @@ struct chunk_sums {
 static void chunk_sums_init(chunk_sums *c) {
   memset(c, 0, sizeof *c);
   stats_init(&c->pre);
+  stats_init(&c->pre_fast);
 }
 
 /* into += from, in the order the chunks are added */
@@ -1423,6 +1515,7 @@ static void chunk_sums_add(chunk_sums *into, const chunk_sums *from) {
   into->sum.fratio += from->sum.fratio;
   into->sum.bad |= from->sum.bad;
   stats_merge(&into->pre, &from->pre);
+  stats_merge(&into->pre_fast, &from->pre_fast);
   into->pre_wall_e += from->pre_wall_e;
   into->pre_breaks += from->pre_breaks;
   into->moving += from->moving;
@@ -1437,7 +1530,37 @@ typedef struct finish_ctx {
   double half_prev, h, dt;
   int rot, energies;
   double g_norm;
+  /* multi-rate steps (NULL: one rate): the rates, h / dt of the last step
+   * and of this one, and this one's fine step */
+  const rate_ctx *mr;
+  double rho_prev, rho, dt_fine;
 } finish_ctx;
+
+/* What a prepared row's walls tell the next step's classes: a wall contact
+ * or closing wall faster than the threshold makes the row fine. */
+static inline void rate_wall_mark(const rate_ctx *mr, size_t i, const step_stats *w) {
+  if (rate_contact_fast(mr, w->v_eq2) ||
+      (w->approach_v > mr->v_thr && w->approach_t < mr->gap_time))
+    mr->mark[i] = 1;
+}
+
+/* After row i was prepared for the next step (its walls' stats in *w, its
+ * gravity and walls in F): its classes there (fine_prev: fine in the step
+ * being finished, so in the next one's last step), its rate accumulators
+ * set to its gravity and walls, its stats to the slow or the fast set. */
+static inline void rate_prepared(const rate_ctx *mr, size_t i, const double *F, int fine_prev,
+                                 const step_stats *w, step_stats *pre, step_stats *pre_fast) {
+  rate_wall_mark(mr, i, w);
+  int fine = mr->mark[i] != 0;
+  stats_merge(fine ? pre_fast : pre, w);
+  const double *f = F + FK * i;
+  for (int c = 0; c < FK; c++) {
+    if (fine_prev)
+      mr->acc_prev[FK * i + c] = f[c];
+    if (fine)
+      mr->acc_now[FK * i + c] = f[c];
+  }
+}
 
 /* Pass 3 over rows [r0, r1): completes v_n from the new forces, takes the
  * energies, kicks and drifts, and prepares the next step's rows (their
@@ -1463,8 +1586,8 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
        * marked 2: they stay m g and 0 while it flies (the marks are made
        * anew after every rebuild, and so after a restore) */
       const int store_f = coast[i] == 1;
-      sums_add(sum,
-               kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm, store_f, 0));
+      sums_add(sum, kick_drift(m, a, i, pk, fk, NULL, NULL, half_prev, h, dt, rot, energies, g_norm,
+                               store_f, 0));
       if (store_f)
         coast[i] = 2;
       out->moving++;
@@ -1488,11 +1611,68 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
       continue;
     }
     out->moving++;
-    sums_add(sum, kick_drift(m, a, i, pk, fk, half_prev, h, dt, rot, energies, g_norm, 1, 1));
+    const rate_ctx *mr = fc->mr;
+    if (mr && (mr->prev[i] | mr->now[i])) {
+      /* the pending half kick of the last step weighs its fast part by h, not
+       * dt; so does the opening half kick of this one */
+      double f_close[FK], f_open[FK];
+      for (int c = 0; c < FK; c++)
+        f_close[c] = f_open[c] = fk[c];
+      if (mr->prev[i])
+        for (int c = 0; c < FK; c++)
+          f_close[c] = fk[c] - (1.0 - fc->rho_prev) * mr->acc_prev[FK * i + c];
+      if (mr->now[i])
+        for (int c = 0; c < FK; c++)
+          f_open[c] = fk[c] - (1.0 - fc->rho) * mr->acc_now[FK * i + c];
+      sums_add(sum, kick_drift(m, a, i, pk, fk, f_close, f_open, half_prev, h,
+                               mr->now[i] ? fc->dt_fine : dt, rot, energies, g_norm, 1, 1));
+      if (mr->now[i])
+        continue; /* its fine sub-steps move it on and prepare its row */
+    } else
+      sums_add(sum, kick_drift(m, a, i, pk, fk, NULL, NULL, half_prev, h, dt, rot, energies, g_norm,
+                               1, 1));
     /* the next step's rows, while this particle is in cache; overwrites pk
      * and fk, read above */
-    out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+    if (mr) {
+      step_stats w;
+      stats_init(&w);
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &w);
+      rate_prepared(mr, i, F, 0, &w, &out->pre, &out->pre_fast);
+    } else
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
   }
+}
+
+/* The rows the finishing pass prepared for the next step, and what it found
+ * of their walls (rates: by a multi-rate step, with their class accumulators). */
+static void keep_prepared(sd_dem_scratch *s, const chunk_sums *all, size_t n, int rates) {
+  s->prepared = 1;
+  s->prepared_rates = rates;
+  s->prepared_n = n;
+  s->pre = all->pre;
+  s->pre_fast = all->pre_fast;
+  s->pre_wall_e = all->pre_wall_e;
+  s->pre_breaks = all->pre_breaks;
+}
+
+/* The report of a step from its finishing pass's sums and its stats. */
+static void report_fill(sd_dem_report *rep, const pass_sums *sum, size_t moving, size_t coasting,
+                        size_t breaks, double elastic, const step_stats *st) {
+  rep->kinetic = sum->ke;
+  rep->max_speed = sqrt(sum->vmax2);
+  rep->max_drift_speed = sqrt(sum->drift2);
+  rep->elastic = elastic;
+  rep->gravity_pe = sum->gpe;
+  rep->n_moving = moving;
+  rep->n_coasting = coasting;
+  rep->coast_breaks = breaks;
+  rep->force_ratio = moving ? sum->fratio / (double)moving : 0.0;
+  rep->nonfinite = sum->bad || !isfinite(sum->ke);
+  rep->max_overlap_rel = st->max_ov;
+  rep->contact_speed = sqrt(st->v_eq2);
+  rep->approach_speed = st->approach_v;
+  rep->approach_time = st->approach_t;
+  rep->contacts = st->contacts;
 }
 
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
@@ -1528,11 +1708,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   double wall_e = 0.0;
   const int reuse = a->continues && s->prepared && s->prepared_n == n;
   if (reuse) {
-    st.max_ov = s->pre_max_ov;
-    st.v_eq2 = s->pre_v_eq2;
-    st.approach_v = s->pre_approach_v;
-    st.approach_t = s->pre_approach_t;
-    st.contacts = s->pre_contacts;
+    st = s->pre;
     wall_e = s->pre_wall_e;
     breaks = s->pre_breaks;
   } else if (par_particles) {
@@ -1603,8 +1779,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
             size_t q0 = c * PAIR_CHUNK, q1 = q0 + PAIR_CHUNK < np ? q0 + PAIR_CHUNK : np;
-            size_t read =
-                hertz_pairs(m, a, P, NULL, q0, q1, dt_hist, rot, block_fn, &b, &sink, &local, NULL);
+            size_t read = hertz_pairs(m, a, P, NULL, q0, q1, dt_hist, rot, block_fn, &b, &sink,
+                                      &local, NULL, NULL);
             s->pair_work[c] = (double)read + 0.25 * (double)(q1 - q0); /* a skip is not free */
           }
       } else {
@@ -1642,7 +1818,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   } else if (blocked) {
     contact_block b;
     pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
-    hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL);
+    hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, NULL);
     pair_e = sink.energy;
   } else {
     pair_memo memo;
@@ -1675,7 +1851,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     s->cap_chunks = n_chunks;
   }
   chunk_sums *chunks = s->chunks;
-  const finish_ctx fc = {m, a, P, F, half_prev, 0.5 * dt, dt, rot, energies, g_norm};
+  const finish_ctx fc = {m,   a,        P,      F,    half_prev, 0.5 * dt, dt,
+                         rot, energies, g_norm, NULL, 1.0,       1.0,      dt};
   if (owner_mode) {
     sd_dem_owned *o = &s->owned;
     const int hist_on = a->hx != NULL;
@@ -1693,7 +1870,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           step_cost[c] = 0.0;
         (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, block_fn,
-                          &b, &sink, &local, step_cost);
+                          &b, &sink, &local, step_cost, NULL);
         o->defer_n[t] = sink.n_defer;
         o->pair_seconds[t] = wall_seconds() - t0;
         /* the range's pair time shared out over its blocks by their counts,
@@ -1765,32 +1942,261 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     chunk_sums_add(&all, &chunks[c]);
   const pass_sums sum = all.sum;
   const size_t moving = all.moving, coasting = all.coasting;
-  s->prepared = 1;
-  s->prepared_n = n;
-  s->pre_max_ov = all.pre.max_ov;
-  s->pre_v_eq2 = all.pre.v_eq2;
-  s->pre_approach_v = all.pre.approach_v;
-  s->pre_approach_t = all.pre.approach_t;
-  s->pre_contacts = all.pre.contacts;
-  s->pre_wall_e = all.pre_wall_e;
-  s->pre_breaks = all.pre_breaks;
-  rep->kinetic = sum.ke;
-  rep->max_speed = sqrt(sum.vmax2);
-  rep->max_drift_speed = sqrt(sum.drift2);
-  rep->elastic = pair_e + wall_e;
-  rep->gravity_pe = sum.gpe;
-  rep->n_moving = moving;
-  rep->n_coasting = coasting;
-  rep->coast_breaks = breaks;
-  rep->force_ratio = moving ? sum.fratio / (double)moving : 0.0;
-  rep->nonfinite = sum.bad || !isfinite(sum.ke);
-  rep->max_overlap_rel = st.max_ov;
-  rep->contact_speed = sqrt(st.v_eq2);
-  rep->approach_speed = st.approach_v;
-  rep->approach_time = st.approach_t;
-  rep->contacts = st.contacts;
+  keep_prepared(s, &all, n, 0);
+  report_fill(rep, &sum, moving, coasting, breaks, pair_e + wall_e, &st);
   s->primed = 1;
   s->dt_prev = dt;
+  return 0;
+}
+
+static int room_bytes(uint8_t **p, size_t n) {
+  void *q = realloc(*p, n ? n : 1);
+  if (!q)
+    return SLSDEM_ERR_NOMEM;
+  *p = q;
+  return 0;
+}
+
+/* One fine sub-step's kick and drift of row i under its fast force fk (the
+ * closing half of one sub-step and the opening half of the next). */
+static inline void fine_kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i,
+                                   const double *fk, double h, int rot, pass_sums *sum) {
+  double ri = a->r[i], mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
+  double vx = a->vx[i] + h * fk[0] * im;
+  double vy = a->vy[i] + h * fk[1] * im;
+  double vz = a->vz[i] + h * fk[2] * im;
+  a->vx[i] = vx;
+  a->vy[i] = vy;
+  a->vz[i] = vz;
+  double d2 = vx * vx + vy * vy + vz * vz;
+  if (d2 > sum->drift2)
+    sum->drift2 = d2;
+  double p[3] = {a->x[i] + h * vx, a->y[i] + h * vy, a->z[i] + h * vz};
+  for (int ax = 0; ax < 3; ax++)
+    if (m->periodic[ax] && (p[ax] < m->lo[ax] || p[ax] >= m->hi[ax])) {
+      p[ax] -= m->length[ax] * floor((p[ax] - m->lo[ax]) / m->length[ax]);
+      if (p[ax] >= m->hi[ax])
+        p[ax] = m->lo[ax];
+    }
+  a->x[i] = p[0];
+  a->y[i] = p[1];
+  a->z[i] = p[2];
+  if (rot) {
+    double ii = im / (0.4 * ri * ri);
+    a->wx[i] += h * fk[3] * ii;
+    a->wy[i] += h * fk[4] * ii;
+    a->wz[i] += h * fk[5] * ii;
+  }
+  if (!isfinite(d2) || !isfinite(fk[0] + fk[1] + fk[2]))
+    sum->bad = 1;
+}
+
+int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt,
+                      sd_dem_rates *r, int energies, sd_dem_report *rep) {
+  const size_t n = a->n, np = a->n_pairs;
+  const int rot = m->rotation;
+  if (m->threads > 1 || m->law != SD_DEM_HERTZ || m->rolling || r->substeps < 2)
+    return SLSDEM_ERR_INVALID;
+  const int R = r->substeps;
+  const double h = dt / (double)R;
+  int rc;
+  if ((rc = grow(&s->vp, &s->cap_particles, n, PK)) != 0 ||
+      (rc = grow(&s->fk, &s->cap_fk, n, FK)) != 0 ||
+      (rc = grow(&s->acc_prev, &s->cap_acc_prev, n, FK)) != 0 ||
+      (rc = grow(&s->acc_now, &s->cap_acc_now, n, FK)) != 0)
+    return rc;
+  if (s->cap_rate_rows < n) {
+    if ((rc = room_bytes(&s->rate_prev, n)) != 0 || (rc = room_bytes(&s->rate_now, n)) != 0 ||
+        (rc = room_bytes(&s->rate_mark, n)) != 0 ||
+        (rc = room((void **)&s->fine_rows, n, sizeof *s->fine_rows)) != 0)
+      return rc;
+    s->cap_rate_rows = n;
+  }
+  if (s->cap_fast_pairs < np) {
+    if ((rc = room((void **)&s->fast_pairs, np, sizeof *s->fast_pairs)) != 0)
+      return rc;
+    s->cap_fast_pairs = np;
+  }
+  memset(rep, 0, sizeof *rep);
+  uint8_t *prev = s->rate_prev, *now = s->rate_now, *mark = s->rate_mark;
+  size_t *fine = s->fine_rows, n_fine = 0;
+  /* this step's classes; frozen and coasting rows are coarse, and a coasting
+   * row that was fine (its gravity then weighed by h) takes the full pass */
+  for (size_t i = 0; i < n; i++) {
+    int32_t c = r->classes[i];
+    int frozen = a->frozen && a->frozen[i];
+    prev[i] = (uint8_t)(c & 1);
+    if (prev[i] && a->coast && a->coast[i])
+      a->coast[i] = 0;
+    now[i] = (uint8_t)((c >> 1) & 1 && !frozen && !(a->coast && a->coast[i]));
+    mark[i] = 0;
+    if (now[i])
+      fine[n_fine++] = i;
+  }
+  const double half_prev = s->primed ? 0.5 * s->dt_prev : 0.0;
+  const double dt_hist = s->primed ? s->dt_prev : 0.0;
+  const double rho_prev =
+      s->primed && s->dt_fine_prev > 0.0 && s->dt_prev > 0.0 ? s->dt_fine_prev / s->dt_prev : 1.0;
+  double *P = s->vp, *F = s->fk;
+  step_stats st, fast;
+  stats_init(&st);
+  stats_init(&fast);
+  rate_ctx mr = {prev,
+                 now,
+                 mark,
+                 s->acc_prev,
+                 s->acc_now,
+                 r->v_threshold,
+                 r->v_threshold * r->v_threshold,
+                 r->gap_time,
+                 rho_prev,
+                 &fast,
+                 s->fast_pairs,
+                 0};
+  size_t breaks = 0;
+
+  /* 1. rows at x_n, unless the last step prepared them */
+  double wall_e = 0.0;
+  const int reuse = a->continues && s->prepared && s->prepared_rates && s->prepared_n == n;
+  if (reuse) {
+    st = s->pre;
+    fast = s->pre_fast;
+    wall_e = s->pre_wall_e;
+    breaks = s->pre_breaks;
+  } else {
+    for (size_t i = 0; i < n; i++) {
+      step_stats w;
+      stats_init(&w);
+      wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &w, &breaks);
+      stats_merge(now[i] ? &fast : &st, &w);
+      if (a->coast && a->coast[i])
+        continue;
+      for (int c = 0; c < FK; c++) {
+        if (prev[i])
+          s->acc_prev[FK * i + c] = F[FK * i + c];
+        if (now[i])
+          s->acc_now[FK * i + c] = F[FK * i + c];
+      }
+    }
+  }
+  s->prepared = 0;
+
+  /* 2. every listed pair at x_n, into the total force and, by class, into the
+   * rate accumulators; the fast ones listed for the sub-steps */
+  const contact_block_fn block_fn = contact_block_select();
+  contact_block b;
+  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
+  hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, &mr);
+  const double pair_e = sink.energy;
+
+  /* 3. complete v_n, kick, drift the coarse rows by dt and the fine ones by
+   * their first sub-step, prepare the coarse rows' next step */
+  const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
+                             m->gravity[2] * m->gravity[2]);
+  const finish_ctx fc = {m,   a,        P,      F,   half_prev, 0.5 * dt, dt,
+                         rot, energies, g_norm, &mr, rho_prev,  1.0 / R,  h};
+  chunk_sums all;
+  finish_rows(&fc, 0, n, &all);
+  pass_sums sum = all.sum;
+
+  /* 4. the fine rows' remaining sub-steps under their fast force: gravity,
+   * walls and the fast pairs; the fast force at x_n is their C part */
+  const size_t nq = mr.n_fast;
+  const uint64_t *fq = mr.fast_pairs;
+  for (size_t k = 0; k < n_fine; k++) {
+    size_t i = fine[k];
+    for (int c = 0; c < FK; c++)
+      F[FK * i + c] = s->acc_now[FK * i + c];
+  }
+  for (int sub = 1; sub < R; sub++) {
+    for (size_t k = 0; k < n_fine; k++) {
+      size_t i = fine[k];
+      double *pk = P + PK * i, *fk = F + FK * i;
+      double ri = a->r[i], im = 1.0 / sd_dem_mass(m, ri, a->mat[i]);
+      double *v = pk + PK_VP;
+      v[0] = a->vx[i] + 0.5 * h * fk[0] * im;
+      v[1] = a->vy[i] + 0.5 * h * fk[1] * im;
+      v[2] = a->vz[i] + 0.5 * h * fk[2] * im;
+      if (rot) {
+        double ii = im / (0.4 * ri * ri);
+        v[3] = a->wx[i] + 0.5 * h * fk[3] * ii;
+        v[4] = a->wy[i] + 0.5 * h * fk[4] * ii;
+        v[5] = a->wz[i] + 0.5 * h * fk[5] * ii;
+      } else
+        v[3] = v[4] = v[5] = 0.0;
+      step_stats w;
+      stats_init(&w);
+      (void)row_prepare(m, a, i, P, F, &w);
+      rate_wall_mark(&mr, i, &w);
+      w.contacts = 0; /* counted once per step, at its start */
+      stats_merge(&fast, &w);
+    }
+    pair_memo memo;
+    memo_init(&memo);
+    for (size_t e = 0; e < nq; e++) {
+      size_t q = (size_t)fq[e];
+      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      step_stats w;
+      stats_init(&w);
+      double out[9], en = 0.0;
+      if (pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, h, rot, 1, &memo, &w, out, &en))
+        add_pair(F, i, j, out, rot);
+      if (rate_contact_fast(&mr, w.v_eq2) ||
+          (w.approach_v > mr.v_thr && w.approach_t < mr.gap_time))
+        mark[i] = mark[j] = 1;
+      w.contacts = 0;
+      stats_merge(&fast, &w);
+    }
+    for (size_t k = 0; k < n_fine; k++)
+      fine_kick_drift(m, a, fine[k], F + FK * fine[k], h, rot, &sum);
+  }
+  /* their rows at x_{n+1}: the predictor completes the fast half kick with
+   * the last fast force and the slow one with the slow force at x_n */
+  for (size_t k = 0; k < n_fine; k++) {
+    size_t i = fine[k];
+    double *pk = P + PK * i, *fk = F + FK * i;
+    const double *C = s->acc_now + FK * i;
+    double ri = a->r[i], im = 1.0 / sd_dem_mass(m, ri, a->mat[i]);
+    const double tot[6] = {a->fx[i],
+                           a->fy[i],
+                           a->fz[i],
+                           rot ? a->tx[i] : 0.0,
+                           rot ? a->ty[i] : 0.0,
+                           rot ? a->tz[i] : 0.0};
+    double *v = pk + PK_VP;
+    v[0] = a->vx[i] + (0.5 * h * fk[0] + 0.5 * dt * (tot[0] - C[0])) * im;
+    v[1] = a->vy[i] + (0.5 * h * fk[1] + 0.5 * dt * (tot[1] - C[1])) * im;
+    v[2] = a->vz[i] + (0.5 * h * fk[2] + 0.5 * dt * (tot[2] - C[2])) * im;
+    if (rot) {
+      double ii = im / (0.4 * ri * ri);
+      v[3] = a->wx[i] + (0.5 * h * fk[3] + 0.5 * dt * (tot[3] - C[3])) * ii;
+      v[4] = a->wy[i] + (0.5 * h * fk[4] + 0.5 * dt * (tot[4] - C[4])) * ii;
+      v[5] = a->wz[i] + (0.5 * h * fk[5] + 0.5 * dt * (tot[5] - C[5])) * ii;
+    } else
+      v[3] = v[4] = v[5] = 0.0;
+    step_stats w;
+    stats_init(&w);
+    all.pre_wall_e += row_prepare(m, a, i, P, F, &w);
+    rate_prepared(&mr, i, F, 1, &w, &all.pre, &all.pre_fast);
+  }
+
+  /* the next step's classes */
+  for (size_t i = 0; i < n; i++) {
+    int frozen = a->frozen && a->frozen[i];
+    r->classes[i] = (int32_t)(now[i] | (mark[i] && !frozen) << 1);
+  }
+  keep_prepared(s, &all, n, 1);
+  step_stats both = st;
+  stats_merge(&both, &fast);
+  report_fill(rep, &sum, all.moving, all.coasting, breaks, pair_e + wall_e, &both);
+  r->n_fine = n_fine;
+  r->slow_contact_speed = sqrt(st.v_eq2);
+  r->slow_approach_speed = st.approach_v;
+  r->slow_approach_time = st.approach_t;
+  r->slow_contacts = st.contacts;
+  s->primed = 1;
+  s->dt_prev = dt;
+  s->dt_fine_prev = h;
   return 0;
 }
 

@@ -125,6 +125,15 @@ typedef struct sd_dem_owned {
   size_t cap_entries, cap_defer, cap_threads, cap_blocks;
 } sd_dem_owned;
 
+/* What a step found of its contacts and closing pairs, for the proposal. */
+typedef struct sd_dem_stats {
+  double max_ov;     /* overlap / smaller radius */
+  double v_eq2;      /* max over contacts of vn^2 + 2 E_normal / m* */
+  double approach_v; /* max closing speed of listed pairs not in contact */
+  double approach_t; /* min gap / closing speed of those */
+  long long contacts;
+} sd_dem_stats;
+
 /* Doubles per particle of the kernel's scratch rows (packed row, force accumulators). */
 #define SD_DEM_ROW_DOUBLES 16
 #define SD_DEM_FORCE_DOUBLES 8
@@ -148,11 +157,21 @@ typedef struct sd_dem_scratch {
   /* rows prepared for the next step (see sd_dem_arrays.continues) */
   int prepared;
   size_t prepared_n;
-  double pre_max_ov, pre_v_eq2, pre_approach_v, pre_approach_t, pre_wall_e;
-  long long pre_contacts;
+  sd_dem_stats pre; /* of the walls of the rows prepared */
+  double pre_wall_e;
   size_t pre_breaks;
   int primed;     /* 0: the velocities are full-step (start or restart) */
   double dt_prev; /* s */
+  /* multi-rate steps (sd_dem_step_rates): the last step's fine step, the
+   * rows prepared by such a step, their fast stats, and per-row scratch */
+  double dt_fine_prev;
+  int prepared_rates;
+  sd_dem_stats pre_fast;
+  double *acc_prev, *acc_now; /* per row, SD_DEM_FORCE_DOUBLES */
+  uint8_t *rate_prev, *rate_now, *rate_mark;
+  uint64_t *fast_pairs;
+  size_t *fine_rows;
+  size_t cap_rate_rows, cap_fast_pairs, cap_acc_prev, cap_acc_now;
 } sd_dem_scratch;
 
 typedef struct sd_dem_report {
@@ -207,6 +226,46 @@ double sd_dem_moved_bound(const sd_dem_model *m, double dt, const sd_dem_report 
  * elastic and gravity_pe. Returns 0 or SLSDEM_ERR_NOMEM. */
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
                 sd_dem_report *rep);
+
+/* Multi-rate steps (r-RESPA, Tuckerman et al. 1992, split by pair): rows
+ * are coarse or fine; a pair is fast when both its rows are fine. One step of
+ * dt kicks every row by dt/2 with its slow force (its pairs that are not
+ * fast), and moves the fine rows by `substeps` velocity-Verlet sub-steps of
+ * dt / substeps under their fast force (fast pairs, gravity and walls: the
+ * coarse rows' gravity and walls are slow), the coarse rows by one drift of
+ * dt, then kicks by dt/2 with the slow force at the new positions. Every
+ * pair is evaluated once per step at the step's start (slow and fast; each
+ * result weighed by its class in the last step and in this one) and the fast
+ * ones also at the substeps - 1 inner times. Without damping and friction
+ * the scheme is symplectic and time-reversible for fixed classes.
+ *
+ * The classes of the next step are found in this one: a row is fine when
+ * one of its contacts (pair or wall) carries a speed above v_threshold, or
+ * a listed pair or wall closes on it faster than v_threshold with a gap that
+ * closes within gap_time (the caller sets both from the adaptive rule, so
+ * that a slow pair's own step need exceeds the next step). Frozen and
+ * coasting rows are coarse. One thread, Hertz law without rolling
+ * resistance. */
+typedef struct sd_dem_rates {
+  int substeps;       /* >= 2 */
+  double v_threshold; /* m/s */
+  double gap_time;    /* s */
+  /* per row, owned by the caller (a field, so that it follows the rows):
+   * bit 0 fine in the last step, bit 1 fine in the coming one; updated */
+  int32_t *classes;
+  /* out: the rows that took the fine sub-steps, and the proposal's inputs
+   * of sd_dem_report over the slow pairs and coarse rows alone (the
+   * report's are over all, fine sub-steps included) */
+  size_t n_fine;
+  double slow_contact_speed, slow_approach_speed, slow_approach_time;
+  long long slow_contacts;
+} sd_dem_rates;
+
+/* One multi-rate step of length dt (see above; energies as sd_dem_step).
+ * Returns 0, SLSDEM_ERR_NOMEM, or SLSDEM_ERR_INVALID for a model it does not
+ * support (threads > 1, the linear law, rolling resistance). */
+int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt,
+                      sd_dem_rates *r, int energies, sd_dem_report *rep);
 
 /* Largest stable step: fraction_collision x Hertz collision time at the
  * impact speed v_impact between the two smallest particles, capped by
