@@ -3,8 +3,9 @@
  *                                       particle: 16000 and 64000 PA12 spheres of 50 um in a
  *                                       resting simple-cubic bed (6 contacts each, gravity,
  *                                       friction 0.5), median of 5 runs ("1": one thread only)
- *   bench_dynamics packing [n]          pour and settle n (5000) spheres, mu = 0 and 0.5:
- *                                       bulk packing fraction (the 5000 case of the test)
+ *   bench_dynamics packing [n] [R]      pour and settle n (5000) spheres, mu = 0 and 0.5:
+ *                                       bulk packing fraction (the 5000 case of the test);
+ *                                       R >= 2: multi-rate steps of R sub-steps
  *   bench_dynamics freeze [n]           the same pour with and without freezing of the deep
  *                                       bed: wall time and packing fraction
  *   bench_dynamics free [steps]         free flight: a falling cloud landing on a floor and a
@@ -137,10 +138,10 @@ static void throughput(long steps, int only_one) {
   }
 }
 
-static void packing(size_t n) {
+static void packing(size_t n, int rates) {
   printf("pour and settle %zu spheres (d = 1 mm, E = 2 MPa, e = 0.1, periodic column of "
-         "%.0f d): bulk packing fraction\n",
-         n, sqrt((double)n / 1000.0) * 8.0);
+         "%.0f d)%s: bulk packing fraction\n",
+         n, sqrt((double)n / 1000.0) * 8.0, rates >= 2 ? ", multi-rate steps" : "");
   for (int f = 0; f < 2; f++) {
     pour_setup s;
     pour_result r;
@@ -149,6 +150,7 @@ static void packing(size_t n) {
     s.lateral = sqrt((double)n / 1000.0) * 8.0; /* same bed height as the test */
     s.friction = f ? 0.5 : 0.0;
     s.dt_fraction = f ? 0.02 : 0.05;
+    s.rates = rates;
     if (pour_and_settle(&s, &r) != 0) {
       printf("failed\n");
       continue;
@@ -235,14 +237,15 @@ int main(int argc, char **argv) {
   if (!strcmp(mode, "throughput"))
     throughput(argc > 2 ? atol(argv[2]) : 1000, argc > 3 && !strcmp(argv[3], "1"));
   else if (!strcmp(mode, "packing"))
-    packing(argc > 2 ? (size_t)atol(argv[2]) : 5000);
+    packing(argc > 2 ? (size_t)atol(argv[2]) : 5000, argc > 3 ? atoi(argv[3]) : 1);
   else if (!strcmp(mode, "free"))
     free_flight(argc > 2 ? atol(argv[2]) : 2000);
   else if (!strcmp(mode, "freeze"))
     freeze(argc > 2 ? (size_t)atol(argv[2]) : 5000);
   else {
-    fprintf(stderr,
-            "usage: bench_dynamics throughput [steps] | packing [n] | freeze [n] | free [steps]\n");
+    fprintf(
+        stderr,
+        "usage: bench_dynamics throughput [steps] | packing [n] [R] | freeze [n] | free [steps]\n");
     return 2;
   }
   return 0;

@@ -68,6 +68,10 @@ typedef struct dem_module {
   int substeps;
   double fine_steps;       /* sum over steps of the rows that took the fine sub-steps */
   sd_dem_rates last_rates; /* the last step's slow-pair inputs to the proposal */
+  /* the rows' classes were made by a step (0 at the start, after a wake or a
+   * restart without them: every row is coarse, so the next step is one of a
+   * single rate) */
+  int classes_known;
 } dem_module;
 
 static const slsdem_param_spec dem_params[] = {
@@ -183,6 +187,12 @@ static const slsdem_field_spec dem_fields[] = {
     {"dynamics.dem.frozen", SLSDEM_FIELD_INT32, 1, "1", SLSDEM_CREATE,
      SLSDEM_FIELD_CHECKPOINT | SLSDEM_FIELD_OUTPUT, 0.0,
      "1: deep and at rest, not integrated (freeze_depth)"},
+    {"dynamics.dem.rate_mean_velocity", SLSDEM_FIELD_REAL, 3, "m/s", SLSDEM_CREATE, 0, 0.0,
+     "multi-rate steps: a fine row's mean velocity over its last sub-steps (checkpointed in the "
+     "module's state)"},
+    {"dynamics.dem.rate_mean_spin", SLSDEM_FIELD_REAL, 3, "rad/s", SLSDEM_CREATE, 0, 0.0,
+     "multi-rate steps: a fine row's mean angular velocity over its last sub-steps "
+     "(checkpointed in the module's state)"},
     {"dynamics.dem.rate_class", SLSDEM_FIELD_INT32, 1, "1", SLSDEM_CREATE, 0, 0.0,
      "multi-rate steps: bit 0 fine in the last step, bit 1 fine in the next one (checkpointed "
      "in the module's state, with the fine step they refer to)"},
@@ -413,7 +423,7 @@ static double adaptive_dt(const dem_module *m) {
   const double fc = m->fraction_collision;
   const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
   double dt = contact_rule(m, r->contacts, r->contact_speed, r->approach_speed, r->approach_time);
-  if (m->substeps > 1)
+  if (m->substeps > 1 && m->classes_known)
     /* the slow closing pairs are not asked: the rule pairs the largest
      * closing speed with the shortest time to contact, which two different
      * pairs may hold, and the classes already hold every pair that closes
@@ -476,6 +486,7 @@ static void wake(dem_module *m, const slsdem_host *host) {
   m->have_report = 0;                         /* new grains: look at them first */
   m->quiet_checks = 0;
   m->last_dt = 0.0;
+  m->classes_known = 0; /* the new grains are coarse */
   host->set_active(host->ctx, 1);
 }
 
@@ -485,36 +496,23 @@ static int dem_event(void *self, const slsdem_host *host, const slsdem_event *ev
   return SLSDEM_OK;
 }
 
-/* The classes and thresholds of a multi-rate step of length dt: a pair is
- * slow in the next step only if its own need (the adaptive rule on it alone)
- * is at least 1.25 dt, more than that step can grow to (1.2 dt). Its contact
- * need falls with its speed, so the bound is a speed (found by bisection on
- * the rule: it may be capped by the Rayleigh time). */
+/* Component c (0..5) of the rows' mean motion: velocity, then spin. */
+static double *mean_motion_field(const slsdem_host *host, int c) {
+  return host->field_real(
+      host->ctx, c < 3 ? "dynamics.dem.rate_mean_velocity" : "dynamics.dem.rate_mean_spin", c % 3);
+}
+
+/* The classes and thresholds of a multi-rate step of length dt (sd_dem_rate_thresholds). */
 static int rate_classes(dem_module *m, const slsdem_host *host, double dt, sd_dem_rates *r) {
-  const double fc = m->fraction_collision;
-  const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
-  const double need = 1.25 * dt;
   r->substeps = m->substeps;
   r->classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
   if (!r->classes)
     return SLSDEM_ERR_INTERNAL;
-  double lo = 1e-12, hi = 1e6; /* m/s */
-  if (sd_dem_stable_dt_for(&m->model, m->rmin, lo, fc, fr) < need)
-    hi = lo; /* every contact needs the fine step */
-  else if (sd_dem_stable_dt_for(&m->model, m->rmin, hi, fc, fr) >= need)
-    lo = hi;
-  else
-    for (int it = 0; it < 100 && hi > lo * (1.0 + 1e-6); it++) {
-      double mid = sqrt(lo * hi);
-      if (sd_dem_stable_dt_for(&m->model, m->rmin, mid, fc, fr) >= need)
-        lo = mid;
-      else
-        hi = mid;
-    }
-  r->v_threshold = lo;
-  /* a closing pair's need is the longer of half its time to contact (from
-   * the next step's start, dt later) and the impact's */
-  r->gap_time = 2.0 * need + dt;
+  for (int c = 0; c < 6; c++)
+    if (!(r->mean_motion[c] = mean_motion_field(host, c)))
+      return SLSDEM_ERR_INTERNAL;
+  sd_dem_rate_thresholds(&m->model, m->rmin, m->fraction_collision,
+                         m->rayleigh_given ? m->fraction_rayleigh : INFINITY, dt, r);
   return 0;
 }
 
@@ -570,6 +568,7 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
     rc = rate_classes(m, host, step->dt, rates);
     if (rc == 0)
       rc = sd_dem_step_rates(&m->model, &a, &m->scratch, step->dt, rates, 0, &rep);
+    m->classes_known = 1;
   } else
     rc = sd_dem_step(&m->model, &a, &m->scratch, step->dt, 0, &rep);
   if (rc) {
@@ -719,6 +718,12 @@ static int dem_save(void *self, const slsdem_host *host) {
     rc = host->state_write(host->ctx, "rates", rates, sizeof rates);
     if (rc == 0 && n > 0 && classes)
       rc = host->state_write(host->ctx, "rate_classes", classes, n * sizeof *classes);
+    for (int c = 0; c < 6 && rc == 0 && n > 0; c++) {
+      char key[32];
+      snprintf(key, sizeof key, "rate_mean_motion.%d", c);
+      const double *mm = mean_motion_field(host, c);
+      rc = mm ? host->state_write(host->ctx, key, mm, n * sizeof *mm) : SLSDEM_ERR_INTERNAL;
+    }
   }
   return rc;
 }
@@ -773,8 +778,16 @@ static int dem_load(void *self, const slsdem_host *host) {
     m->last_rates.slow_approach_speed = rates[3];
     m->last_rates.slow_approach_time = rates[4];
     m->last_rates.slow_contacts = (long long)rates[5];
-    if (classes && n > 0 &&
-        host->state_read(host->ctx, "rate_classes", classes, n * sizeof *classes) != 0)
+    m->classes_known =
+        classes && n > 0 &&
+        host->state_read(host->ctx, "rate_classes", classes, n * sizeof *classes) == 0;
+    for (int c = 0; c < 6 && m->classes_known; c++) {
+      char key[32];
+      snprintf(key, sizeof key, "rate_mean_motion.%d", c);
+      double *mm = mean_motion_field(host, c);
+      m->classes_known = mm && host->state_read(host->ctx, key, mm, n * sizeof *mm) == 0;
+    }
+    if (!m->classes_known && classes)
       memset(classes, 0, n * sizeof *classes);
   }
   return 0;

@@ -904,14 +904,16 @@ static contact_block_fn contact_block_select(void) {
 typedef struct rate_ctx {
   const uint8_t *prev, *now; /* per row: fine in the last step, in this one */
   uint8_t *mark;             /* per row: fine in the next step (set here) */
-  double *acc_prev,
-      *acc_now;         /* per row (FK): the part of its force fast in the last step, in this */
-  double v_thr, v_thr2; /* a contact or closing pair faster than this is fast next step */
-  double gap_time;      /* and a closing pair whose gap closes within this */
-  double hist_ratio;    /* h / dt of the last step: the slip of its fast pairs */
-  step_stats *fast;     /* the stats of fast pairs and fine rows (st: the slow ones) */
-  uint64_t *fast_pairs; /* listed pairs fast in this step, in list order */
+  /* per row (FK): the part of its force fast in the last step, in this one */
+  double *acc_prev, *acc_now;
+  double v_thr, v_thr2;       /* a contact or closing pair faster than this is fast next step */
+  double gap_time;            /* and a closing pair whose gap closes within this */
+  double hist_ratio;          /* h / dt of the last step: the slip of its fast pairs */
+  double *const *mean_motion; /* sd_dem_rates.mean_motion */
+  step_stats *fast;           /* the stats of fast pairs and fine rows (st: the slow ones) */
+  uint64_t *fast_pairs;       /* listed pairs fast in this step, in list order (4 q + both sides) */
   size_t n_fast;
+  int marks_only; /* the fine sub-steps' pair loop: no classes, no accumulators, only marks */
 } rate_ctx;
 
 /* A contact of speed^2 v_eq2, or a pair closing at dot / d (d^2 = d2) across
@@ -929,10 +931,17 @@ static inline int rate_closing_fast(const rate_ctx *mr, double dot, double d2, d
  * rate accumulators whose class the pair has (rate: 1 fast last step, 2 now). */
 static inline void rate_add(const rate_ctx *mr, size_t r, unsigned rate, const double o[9],
                             int on_i, int rot) {
-  if (rate & 1u)
-    (on_i ? add_on_i : add_on_j)(mr->acc_prev, r, o, rot);
-  if (rate & 2u)
-    (on_i ? add_on_i : add_on_j)(mr->acc_now, r, o, rot);
+  if (on_i) {
+    if (rate & 1u)
+      add_on_i(mr->acc_prev, r, o, rot);
+    if (rate & 2u)
+      add_on_i(mr->acc_now, r, o, rot);
+  } else {
+    if (rate & 1u)
+      add_on_j(mr->acc_prev, r, o, rot);
+    if (rate & 2u)
+      add_on_j(mr->acc_now, r, o, rot);
+  }
 }
 
 /* Where the pair results go: summed into the particle accumulators in list
@@ -1084,10 +1093,10 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     double ri = pi[3], rj = pj[3], rs = ri + rj;
     unsigned rate = 0;
     step_stats *sp = st;
-    if (mr) {
+    if (mr && !mr->marks_only) {
       rate = (unsigned)(mr->prev[i] & mr->prev[j]) | (unsigned)(mr->now[i] & mr->now[j]) << 1;
       if (rate & 2u) {
-        mr->fast_pairs[mr->n_fast++] = q;
+        mr->fast_pairs[mr->n_fast++] = (uint64_t)q << 2 | 3u;
         sp = mr->fast;
       }
     }
@@ -1142,6 +1151,14 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
         for (int c = 0; c < 6; c++) {
           ui[c] *= mr->hist_ratio;
           uj[c] *= mr->hist_ratio;
+        }
+      else if (mr &&
+               !mr->marks_only) /* slow there: a fine row moved at its mean over its sub-steps */
+        for (int c = 0; c < 6; c++) {
+          if (mr->prev[i])
+            ui[c] = mr->mean_motion[c][i];
+          if (mr->prev[j])
+            uj[c] = mr->mean_motion[c][j];
         }
       gather_motion(b->u, b->ui, b->uj, k, ui, uj, rot);
     }
@@ -1949,12 +1966,48 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   return 0;
 }
 
+void sd_dem_rate_thresholds(const sd_dem_model *m, const double *rmin, double fraction_collision,
+                            double fraction_rayleigh, double dt, sd_dem_rates *r) {
+  /* a contact's need by the adaptive rule is fraction_collision t_c(v_eq); a
+   * contact at rest under load oscillates with a half-period 0.7794 t_c(v_eq)
+   * (pi / w at the overlap an impact at v_eq reaches: 2.508 against 3.218
+   * (m* / k)^(2/5) v^(-1/5)), and the coarse step must resolve that one too:
+   * with 1.25 dt alone a frictional pour of the packing test crept and never
+   * settled (validation_dynamics_multirate) */
+  const double fc = fraction_collision, fr = fraction_rayleigh, need = 1.25 * dt / 0.7794;
+  double lo = 1e-12, hi = 1e6; /* m/s */
+  if (sd_dem_stable_dt_for(m, rmin, lo, fc, fr) < need)
+    hi = lo; /* every contact needs the fine step */
+  else if (sd_dem_stable_dt_for(m, rmin, hi, fc, fr) >= need)
+    lo = hi;
+  else
+    for (int it = 0; it < 100 && hi > lo * (1.0 + 1e-6); it++) {
+      double mid = sqrt(lo * hi);
+      if (sd_dem_stable_dt_for(m, rmin, mid, fc, fr) >= need)
+        lo = mid;
+      else
+        hi = mid;
+    }
+  r->v_threshold = lo;
+  r->gap_time = 2.0 * need + dt;
+}
+
 static int room_bytes(uint8_t **p, size_t n) {
   void *q = realloc(*p, n ? n : 1);
   if (!q)
     return SLSDEM_ERR_NOMEM;
   *p = q;
   return 0;
+}
+
+/* A fine row's drift velocity and spin, share of them, added into its mean
+ * motion over the step (first: set it instead). */
+static inline void mean_motion_add(double *const *mm, const sd_dem_arrays *a, size_t i, int rot,
+                                   double share, int first) {
+  double u[6];
+  half_step_motion(a, i, rot, u);
+  for (int c = 0; c < 6; c++)
+    mm[c][i] = (first ? 0.0 : mm[c][i]) + share * u[c];
 }
 
 /* One fine sub-step's kick and drift of row i under its fast force fk (the
@@ -2050,8 +2103,10 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
                  r->v_threshold * r->v_threshold,
                  r->gap_time,
                  rho_prev,
+                 r->mean_motion,
                  &fast,
                  s->fast_pairs,
+                 0,
                  0};
   size_t breaks = 0;
 
@@ -2103,10 +2158,14 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
    * walls and the fast pairs; the fast force at x_n is their C part */
   const size_t nq = mr.n_fast;
   const uint64_t *fq = mr.fast_pairs;
+  rate_ctx inner = mr;
+  inner.marks_only = 1;
+  const double share = 1.0 / R;
   for (size_t k = 0; k < n_fine; k++) {
     size_t i = fine[k];
     for (int c = 0; c < FK; c++)
       F[FK * i + c] = s->acc_now[FK * i + c];
+    mean_motion_add(r->mean_motion, a, i, rot, share, 1);
   }
   for (int sub = 1; sub < R; sub++) {
     for (size_t k = 0; k < n_fine; k++) {
@@ -2131,24 +2190,15 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
       w.contacts = 0; /* counted once per step, at its start */
       stats_merge(&fast, &w);
     }
-    pair_memo memo;
-    memo_init(&memo);
-    for (size_t e = 0; e < nq; e++) {
-      size_t q = (size_t)fq[e];
-      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-      step_stats w;
-      stats_init(&w);
-      double out[9], en = 0.0;
-      if (pair_kernel(m, a, P, i, j, a->hx, a->hy, a->hz, q, h, rot, 1, &memo, &w, out, &en))
-        add_pair(F, i, j, out, rot);
-      if (rate_contact_fast(&mr, w.v_eq2) ||
-          (w.approach_v > mr.v_thr && w.approach_t < mr.gap_time))
-        mark[i] = mark[j] = 1;
-      w.contacts = 0;
-      stats_merge(&fast, &w);
-    }
-    for (size_t k = 0; k < n_fine; k++)
+    /* the fast pairs in blocks, as the step's pair loop, marking only */
+    long long counted = fast.contacts; /* a contact counts once per step, at its start */
+    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
+    (void)hertz_pairs(m, a, P, fq, 0, nq, h, rot, block_fn, &b, &fsink, &fast, NULL, &inner);
+    fast.contacts = counted;
+    for (size_t k = 0; k < n_fine; k++) {
       fine_kick_drift(m, a, fine[k], F + FK * fine[k], h, rot, &sum);
+      mean_motion_add(r->mean_motion, a, fine[k], rot, share, 0);
+    }
   }
   /* their rows at x_{n+1}: the predictor completes the fast half kick with
    * the last fast force and the slow one with the slow force at x_n */

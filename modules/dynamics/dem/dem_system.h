@@ -253,6 +253,11 @@ typedef struct sd_dem_rates {
   /* per row, owned by the caller (a field, so that it follows the rows):
    * bit 0 fine in the last step, bit 1 fine in the coming one; updated */
   int32_t *classes;
+  /* per row, owned by the caller like classes: a fine row's mean velocity
+   * (0..2) and spin (3..5) over its sub-steps of the last step, for the
+   * tangential slip of its pairs that were slow there (its last velocity
+   * is that of its last sub-step only); written for the fine rows only */
+  double *mean_motion[6];
   /* out: the rows that took the fine sub-steps, and the proposal's inputs
    * of sd_dem_report over the slow pairs and coarse rows alone (the
    * report's are over all, fine sub-steps included) */
@@ -260,6 +265,19 @@ typedef struct sd_dem_rates {
   double slow_contact_speed, slow_approach_speed, slow_approach_time;
   long long slow_contacts;
 } sd_dem_rates;
+
+/* The thresholds of the classes a multi-rate step of length dt makes for
+ * the next: a pair is slow there only if its own need (the adaptive rule on
+ * it alone, fraction_collision and fraction_rayleigh as for
+ * sd_dem_stable_dt_for), taken at the half-period of a loaded contact at
+ * rest (0.7794 of the impact time), is at least 1.25 dt, more than that step
+ * can grow to (the adaptive proposal grows by at most 1.2 per step). A contact's need
+ * falls with its speed, so the bound is a speed, found by bisection on the
+ * rule (which the Rayleigh cap may flatten); a closing pair's need is the
+ * longer of half its time to contact (from the next step's start, dt later)
+ * and its impact's. Sets v_threshold and gap_time. */
+void sd_dem_rate_thresholds(const sd_dem_model *m, const double *rmin, double fraction_collision,
+                            double fraction_rayleigh, double dt, sd_dem_rates *r);
 
 /* One multi-rate step of length dt (see above; energies as sd_dem_step).
  * Returns 0, SLSDEM_ERR_NOMEM, or SLSDEM_ERR_INVALID for a model it does not

@@ -155,7 +155,33 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
     }
     a.coast = w->coast_rows;
   }
-  if ((rc = sd_dem_step(&w->model, &a, &w->scratch, dt, energies, rep)) != 0)
+  if (w->rates >= 2) {
+    if (w->rate_cap < a.n) {
+      int32_t *c = realloc(w->rate_classes, a.n * sizeof *c);
+      if (!c)
+        return SLSDEM_ERR_NOMEM;
+      memset(c + w->rate_cap, 0, (a.n - w->rate_cap) * sizeof *c); /* new rows: coarse */
+      w->rate_classes = c;
+      for (int k = 0; k < 6; k++) {
+        double *mm = realloc(w->rate_motion[k], a.n * sizeof *mm);
+        if (!mm)
+          return SLSDEM_ERR_NOMEM;
+        w->rate_motion[k] = mm;
+      }
+      w->rate_cap = a.n;
+    }
+    double rmin[4];
+    sd_dem_min_radii(&w->model, &a, rmin);
+    sd_dem_rates *r = &w->last_rates;
+    r->substeps = w->rates;
+    r->classes = w->rate_classes;
+    for (int k = 0; k < 6; k++)
+      r->mean_motion[k] = w->rate_motion[k];
+    sd_dem_rate_thresholds(&w->model, rmin, w->rate_fraction, INFINITY, dt, r);
+    if ((rc = sd_dem_step_rates(&w->model, &a, &w->scratch, dt, r, energies, rep)) != 0)
+      return rc;
+    w->fine_row_steps += (long long)r->n_fine;
+  } else if ((rc = sd_dem_step(&w->model, &a, &w->scratch, dt, energies, rep)) != 0)
     return rc;
   w->coasting_steps += (long long)rep->n_coasting;
   w->coast_moved += dt * rep->max_drift_speed;
@@ -189,6 +215,9 @@ void world_free(dem_world *w) {
   sd_dem_model_free(&w->model);
   sd_dem_scratch_free(&w->scratch);
   free(w->coast_rows);
+  free(w->rate_classes);
+  for (int k = 0; k < 6; k++)
+    free(w->rate_motion[k]);
 }
 
 void cloud_box(int nx, int nz, double r, double lo[3], double hi[3]) {

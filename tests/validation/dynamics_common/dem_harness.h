@@ -35,6 +35,17 @@ typedef struct dem_world {
   int64_t coast_builds; /* the build the marks belong to */
   size_t coast_cap;
   long long coasting_steps, coast_breaks; /* row-steps in free flight; premise failures */
+  /* multi-rate steps (sd_dem_step_rates) when rates >= 2: the fine rows take
+   * rates sub-steps of each step; the classes' thresholds follow
+   * rate_fraction (the adaptive rule's dt_fraction). Not with removals: the
+   * classes do not follow compacted rows. */
+  int rates;
+  double rate_fraction;
+  int32_t *rate_classes;
+  double *rate_motion[6];
+  size_t rate_cap;
+  sd_dem_rates last_rates;
+  long long fine_row_steps; /* rows that took the fine sub-steps, summed over steps */
 } dem_world;
 
 /* Scene: box lo..hi with the given boundaries, gravity gz along z. */

@@ -26,6 +26,7 @@ void pour_defaults(pour_setup *s) {
   s->dt_fraction = 0.02;
   s->max_time = 1.0;
   s->seed = 1;
+  s->rates = 0;
 }
 
 static double now(void) {
@@ -105,6 +106,12 @@ int pour_and_settle(const pour_setup *s, pour_result *out) {
   sd_dem_arrays a;
   world_arrays(&w, &a);
   double dt = sd_dem_stable_dt(&w.model, &a, v_land, s->dt_fraction, 0.2);
+  if (s->rates >= 2) {
+    w.rates = s->rates;
+    /* a pair's need is the one-rate step at the landing speed, slower ones longer */
+    w.rate_fraction = dt / sd_dem_stable_dt(&w.model, &a, v_land, 1.0, INFINITY);
+    dt *= s->rates;
+  }
   double m = sd_dem_mass(&w.model, r, 0);
   double t = 0.0, t0 = now();
   long steps = 0;

@@ -19,6 +19,7 @@ typedef struct pour_setup {
   double settle_energy;  /* static when the kinetic energy per particle < this x m g d */
   double settle_force;   /* and the mean |F| / (m g) < this */
   uint64_t seed;
+  int rates; /* >= 2: multi-rate steps of rates x the one-rate step, its fine sub-steps that one */
 } pour_setup;
 
 typedef struct pour_result {
