@@ -316,13 +316,15 @@ static int dem_create(const slsdem_host *host, void **self) {
   md->tangential = md->tangential && any_friction;
   md->rolling = md->rolling && any_rolling;
   if (m->substeps > 1) {
-    const char *why = md->threads > 1           ? "it runs on one thread"
-                      : md->law != SD_DEM_HERTZ ? "it supports the Hertz law only"
-                      : md->rolling             ? "it does not support rolling resistance"
-                      : !m->adaptive            ? "it needs adaptive steps"
-                                                : NULL;
+    const char *why =
+        md->threads > 1
+            ? "it runs on one thread only and this run has more (run.threads, --threads)"
+        : md->law != SD_DEM_HERTZ ? "it supports the Hertz law only"
+        : md->rolling             ? "it does not support rolling resistance"
+        : !m->adaptive            ? "it needs adaptive steps"
+                                  : NULL;
     if (why) {
-      char detail[160];
+      char detail[200];
       snprintf(detail, sizeof detail, "multirate: %d asks for multi-rate steps, but %s",
                m->substeps, why);
       host->report(ctx, SLSDEM_ERR_INVALID, "multi-rate steps cannot run this model", detail,

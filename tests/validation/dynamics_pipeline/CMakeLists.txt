@@ -15,7 +15,13 @@ add_test(NAME validation_dynamics_pipeline_open_bottom
   COMMAND sh ${check} $<TARGET_FILE:slsdem> ${SLSDEM_BUILD_MODULE_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/open_bottom.yaml "dynamics.dem.removed == 20"
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+# Multi-rate steps: a restart from a checkpoint gives the bits of the run that wrote it.
+add_test(NAME validation_dynamics_pipeline_multirate_restart
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/multirate_restart.sh $<TARGET_FILE:slsdem>
+          ${SLSDEM_BUILD_MODULE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/one_layer.yaml
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(validation_dynamics_pipeline_layer validation_dynamics_pipeline_open_bottom
+  validation_dynamics_pipeline_multirate_restart
   PROPERTIES LABELS "validation;pipeline" TIMEOUT 300 ENVIRONMENT "${SLSDEM_TEST_ENV}")
 # The blade sweeps the whole domain; what it pushes out is counted; speeds stay of the order
 # of the blade's (a grain hit by a rigid plate at v leaves at (1 + e) v = 1.5 m/s here).
