@@ -27,6 +27,10 @@ typedef struct dem_module {
   int have_report;
   sd_dem_report last;
   double last_dt;
+  /* the last step's closing pairs by speed (sd_dem_stats.closing_t), when
+   * known (not after a restart from a checkpoint without them) */
+  int have_closing;
+  double last_closing[SD_DEM_CLOSING_BINS];
   /* smallest radius per material and overall, for the proposal; refreshed
    * when the particle count changes */
   double *rmin;
@@ -395,11 +399,28 @@ static void refresh_radii(dem_module *m, const sd_dem_arrays *a) {
   m->rmin_n = (slsdem_index)a->n;
 }
 
+/* The closing pairs' bound by speed bins (sd_dem_stats.closing_t): each
+ * bin's pairs either do not close within the step or the step resolves the
+ * impact of the bin's top speed. Never below the bound of the largest speed
+ * and the shortest time together (approach_speed, approach_time), which two
+ * different pairs may hold. */
+static double closing_rule(const dem_module *m, const double *closing_t, double approach_speed) {
+  const double fc = m->fraction_collision;
+  const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
+  double dt = INFINITY;
+  for (int k = 0; k < SD_DEM_CLOSING_BINS; k++)
+    if (closing_t[k] < INFINITY)
+      dt = fmin(dt, sd_dem_closing_dt(&m->model, m->rmin, closing_t[k] - m->last_dt,
+                                      sd_dem_closing_bin_top(k, approach_speed), fc, fr));
+  return dt;
+}
+
 /* The adaptive rule's bound from contacts and closing pairs: contacts
  * (count) whose largest speed is contact_speed, closing pairs whose largest
- * closing speed is approach_speed and shortest time to contact approach_time. */
+ * closing speed is approach_speed and shortest time to contact approach_time
+ * (and by speed in closing_t, NULL: not known). */
 static double contact_rule(const dem_module *m, long long contacts, double contact_speed,
-                           double approach_speed, double approach_time) {
+                           double approach_speed, double approach_time, const double *closing_t) {
   const sd_dem_model *md = &m->model;
   const double fc = m->fraction_collision;
   const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
@@ -411,8 +432,9 @@ static double contact_rule(const dem_module *m, long long contacts, double conta
    * step resolves the impact it leads to. The gaps were measured at the start
    * of the last step: that step's drift has closed them by last_dt since. */
   if (approach_speed > 0.0)
-    dt = fmin(dt,
-              sd_dem_closing_dt(md, m->rmin, approach_time - m->last_dt, approach_speed, fc, fr));
+    dt = fmin(dt, closing_t ? closing_rule(m, closing_t, approach_speed)
+                            : sd_dem_closing_dt(md, m->rmin, approach_time - m->last_dt,
+                                                approach_speed, fc, fr));
   return dt;
 }
 
@@ -424,14 +446,16 @@ static double adaptive_dt(const dem_module *m) {
   const sd_dem_report *r = &m->last;
   const double fc = m->fraction_collision;
   const double fr = m->rayleigh_given ? m->fraction_rayleigh : INFINITY;
-  double dt = contact_rule(m, r->contacts, r->contact_speed, r->approach_speed, r->approach_time);
+  double dt = contact_rule(m, r->contacts, r->contact_speed, r->approach_speed, r->approach_time,
+                           m->have_closing ? m->last_closing : NULL);
   if (m->substeps > 1 && m->classes_known)
     /* the slow closing pairs are not asked: the rule pairs the largest
      * closing speed with the shortest time to contact, which two different
      * pairs may hold, and the classes already hold every pair that closes
      * fast and soon among the fine ones */
-    dt = fmin(m->substeps * dt, contact_rule(m, m->last_rates.slow_contacts,
-                                             m->last_rates.slow_contact_speed, 0.0, INFINITY));
+    dt =
+        fmin(m->substeps * dt, contact_rule(m, m->last_rates.slow_contacts,
+                                            m->last_rates.slow_contact_speed, 0.0, INFINITY, NULL));
   if (md->blade && md->blade_v > 0.0)
     dt = fmin(dt, sd_dem_stable_dt_for(md, m->rmin, md->blade_v, fc, fr));
   /* travel per step: the neighbour list must see every pair before it closes */
@@ -619,6 +643,8 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   }
   m->max_speed_seen = fmax(m->max_speed_seen, rep.max_speed);
   m->last = rep;
+  memcpy(m->last_closing, m->scratch.closing_t, sizeof m->last_closing);
+  m->have_closing = 1;
   m->last_dt = step->dt;
   m->have_report = 1;
   m->last_ke = rep.kinetic / (double)a.n;
@@ -709,6 +735,8 @@ static int dem_save(void *self, const slsdem_host *host) {
   s.last_dt = m->last_dt;
   s.coasting_steps = m->coasting_steps;
   int rc = host->state_write(host->ctx, "state", &s, sizeof s);
+  if (rc == 0 && m->have_closing)
+    rc = host->state_write(host->ctx, "closing", m->last_closing, sizeof m->last_closing);
   if (rc == 0 && m->substeps > 1) {
     /* the rows' rate classes and the fine step they refer to: a restart
      * kicks every row as the run would have */
@@ -762,6 +790,10 @@ static int dem_load(void *self, const slsdem_host *host) {
     m->frozen_now = 0;
   }
   m->coasting_steps = s.coasting_steps;
+  /* a checkpoint without the closing bins: the next proposal pairs the
+   * largest closing speed with the shortest time, as they were */
+  m->have_closing = m->have_report && host->state_read(host->ctx, "closing", m->last_closing,
+                                                       sizeof m->last_closing) == 0;
   int32_t *classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
   size_t n = (size_t)host->particle_count(host->ctx);
   double rates[6];

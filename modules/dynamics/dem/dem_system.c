@@ -321,6 +321,8 @@ static inline void stats_init(step_stats *st) {
   st->v_eq2 = 0.0;
   st->approach_v = 0.0;
   st->approach_t = INFINITY;
+  for (int k = 0; k < SD_DEM_CLOSING_BINS; k++)
+    st->closing_t[k] = INFINITY;
   st->contacts = 0;
 }
 
@@ -339,6 +341,22 @@ static inline void contact_point_velocity(const double *vi, const double *vj, do
   }
 }
 
+/* The binary exponent of a positive finite x (floor(log2 x)), from its bits. */
+static inline int exponent_of(double x) {
+  uint64_t b;
+  memcpy(&b, &x, sizeof b);
+  return (int)((b >> 52) & 0x7ff) - 1023;
+}
+
+/* The closing bin of a speed v with v^2 = num / den (num, den > 0): v^2 lies
+ * in [2^(E-1), 2^(E+1)) for E the difference of their exponents, so the bin
+ * of 2^(E+1) holds v or one above it. */
+static inline int closing_bin_of_ratio(double num, double den) {
+  int e = exponent_of(num) - exponent_of(den) + 1 + 32; /* bin k: v^2 < 2^(2k - 30) */
+  int k = e >> 1;
+  return k < 0 ? 0 : k > SD_DEM_CLOSING_BINS - 1 ? SD_DEM_CLOSING_BINS - 1 : k;
+}
+
 /* A listed pair not in contact: its closing speed along the line of centres
  * and the time its gap would take to close, for the step proposal. */
 static inline void note_approach(step_stats *st, double dx, double dy, double dz, double d2,
@@ -347,13 +365,16 @@ static inline void note_approach(step_stats *st, double dx, double dy, double dz
   if (!(dot > 0.0))
     return;
   /* The closing speed is dot / d and the time to contact (d - rs) d / dot.
-   * Most pairs change neither the largest speed nor the shortest time, so
-   * the square root and the divisions are taken only for a pair that passes
-   * a test without them, with a margin far above rounding: the result is
-   * that of computing every pair. (d - rs) >= (d2 - rs^2) / (2 d), so the
-   * time is at least (d2 - rs^2) / (2 dot). */
+   * Most pairs change neither the largest speed nor their bin's shortest
+   * time, so the square root and the divisions are taken only for a pair
+   * that passes a test without them, with a margin far above rounding: the
+   * result is that of computing every pair. (d - rs) >= (d2 - rs^2) / (2 d),
+   * so the time is at least (d2 - rs^2) / (2 dot). Its bin is found from the
+   * exponents of dot^2 and d2, one above the speed's own at most (so its top
+   * speed is at least the pair's). */
   const double margin = 1.0 + 1e-9;
-  double av = st->approach_v, at = st->approach_t;
+  int k = closing_bin_of_ratio(dot * dot, d2);
+  double av = st->approach_v, at = st->closing_t[k];
   int speed = dot * dot * margin > av * av * d2;
   int time = !(d2 - rs * rs >= 2.0 * dot * at * margin);
   if (!(speed | time))
@@ -363,8 +384,10 @@ static inline void note_approach(step_stats *st, double dx, double dy, double dz
   if (w > av)
     st->approach_v = w;
   double tgap = (d - rs) / w;
-  if (tgap < at)
+  if (tgap < st->approach_t)
     st->approach_t = tgap;
+  if (tgap < at)
+    st->closing_t[k] = tgap;
 }
 
 /* One listed pair: 1 and the force on i, the torques on i and j in out[9]
@@ -470,12 +493,16 @@ static inline void note_wall_approach(step_stats *st, double delta, double towar
   if (towards > 0.0) {
     if (towards > st->approach_v)
       st->approach_v = towards;
-    /* divide only when the quotient can be the new minimum (the margin keeps
+    int k = closing_bin_of_ratio(towards * towards, 1.0);
+    /* divide only when the quotient can be a new minimum (the margin keeps
      * every candidate the rounding of the product could hide) */
-    if (!(-delta > st->approach_t * towards * (1.0 + 1e-9))) {
+    double at = st->closing_t[k] > st->approach_t ? st->closing_t[k] : st->approach_t;
+    if (!(-delta > at * towards * (1.0 + 1e-9))) {
       double tgap = -delta / towards;
       if (tgap < st->approach_t)
         st->approach_t = tgap;
+      if (tgap < st->closing_t[k])
+        st->closing_t[k] = tgap;
     }
   }
 }
@@ -670,6 +697,9 @@ static inline void stats_merge(step_stats *into, const step_stats *from) {
     into->approach_v = from->approach_v;
   if (from->approach_t < into->approach_t)
     into->approach_t = from->approach_t;
+  for (int k = 0; k < SD_DEM_CLOSING_BINS; k++)
+    if (from->closing_t[k] < into->closing_t[k])
+      into->closing_t[k] = from->closing_t[k];
   into->contacts += from->contacts;
 }
 
@@ -1961,6 +1991,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   const size_t moving = all.moving, coasting = all.coasting;
   keep_prepared(s, &all, n, 0);
   report_fill(rep, &sum, moving, coasting, breaks, pair_e + wall_e, &st);
+  memcpy(s->closing_t, st.closing_t, sizeof s->closing_t);
   s->primed = 1;
   s->dt_prev = dt;
   return 0;
@@ -2239,6 +2270,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
   step_stats both = st;
   stats_merge(&both, &fast);
   report_fill(rep, &sum, all.moving, all.coasting, breaks, pair_e + wall_e, &both);
+  memcpy(s->closing_t, both.closing_t, sizeof s->closing_t);
   r->n_fine = n_fine;
   r->slow_contact_speed = sqrt(st.v_eq2);
   r->slow_approach_speed = st.approach_v;

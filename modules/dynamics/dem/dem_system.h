@@ -125,12 +125,32 @@ typedef struct sd_dem_owned {
   size_t cap_entries, cap_defer, cap_threads, cap_blocks;
 } sd_dem_owned;
 
+/* Closing pairs and walls by speed, for the proposal: bin k < last holds
+ * closing speeds below 2^(k - 15) m/s (and, but for bin 0, at least half
+ * that); the last bin holds the rest, up to the largest closing speed. */
+#define SD_DEM_CLOSING_BINS 16
+/* The top speed of closing bin k (m/s); the last bin's is the largest closing speed. */
+static inline double sd_dem_closing_bin_top(int k, double approach_v) {
+  if (k >= SD_DEM_CLOSING_BINS - 1)
+    return approach_v;
+  double top = 1.0;
+  for (int e = k; e < SD_DEM_CLOSING_BINS - 1; e++)
+    top *= 0.5;
+  return top < approach_v ? top : approach_v;
+}
+
 /* What a step found of its contacts and closing pairs, for the proposal. */
 typedef struct sd_dem_stats {
   double max_ov;     /* overlap / smaller radius */
   double v_eq2;      /* max over contacts of vn^2 + 2 E_normal / m* */
   double approach_v; /* max closing speed of listed pairs not in contact */
   double approach_t; /* min gap / closing speed of those */
+  /* per closing bin: the min gap / closing speed of the pairs and walls in it.
+   * The largest speed and the shortest time above may belong to two pairs far
+   * apart: taken together they bound the step far below what either pair
+   * needs (on the thesis bed ringing down, a grain falling at 1.2 cm/s
+   * 30 um above the floor and a slow pair almost touching) */
+  double closing_t[SD_DEM_CLOSING_BINS];
   long long contacts;
 } sd_dem_stats;
 
@@ -158,6 +178,9 @@ typedef struct sd_dem_scratch {
   int prepared;
   size_t prepared_n;
   sd_dem_stats pre; /* of the walls of the rows prepared */
+  /* the last step's closing bins (sd_dem_stats.closing_t), over all pairs and
+   * walls: what its report's approach_speed and approach_time stand for */
+  double closing_t[SD_DEM_CLOSING_BINS];
   double pre_wall_e;
   size_t pre_breaks;
   int primed;     /* 0: the velocities are full-step (start or restart) */
