@@ -741,8 +741,8 @@ static int dem_save(void *self, const slsdem_host *host) {
     /* the rows' rate classes and the fine step they refer to: a restart
      * kicks every row as the run would have */
     const sd_dem_rates *lr = &m->last_rates;
-    double rates[6] = {m->scratch.dt_fine_prev, m->fine_steps,          lr->slow_contact_speed,
-                       lr->slow_approach_speed, lr->slow_approach_time, (double)lr->slow_contacts};
+    double rates[4] = {m->scratch.dt_fine_prev, m->fine_steps, lr->slow_contact_speed,
+                       (double)lr->slow_contacts};
     size_t n = (size_t)host->particle_count(host->ctx);
     const int32_t *classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
     rc = host->state_write(host->ctx, "rates", rates, sizeof rates);
@@ -796,22 +796,18 @@ static int dem_load(void *self, const slsdem_host *host) {
                                                        sizeof m->last_closing) == 0;
   int32_t *classes = host->field_int32(host->ctx, "dynamics.dem.rate_class", 0);
   size_t n = (size_t)host->particle_count(host->ctx);
-  double rates[6];
+  double rates[4];
   if (classes)
     memset(classes, 0, n * sizeof *classes);
   /* a checkpoint of a one-rate run has no classes: every row starts coarse,
    * as in a first step, and every pair counts as slow for the proposal */
   m->last_rates.slow_contact_speed = m->last.contact_speed;
-  m->last_rates.slow_approach_speed = m->last.approach_speed;
-  m->last_rates.slow_approach_time = m->last.approach_time;
   m->last_rates.slow_contacts = m->last.contacts;
   if (m->substeps > 1 && host->state_read(host->ctx, "rates", rates, sizeof rates) == 0) {
     m->scratch.dt_fine_prev = rates[0];
     m->fine_steps = rates[1];
     m->last_rates.slow_contact_speed = rates[2];
-    m->last_rates.slow_approach_speed = rates[3];
-    m->last_rates.slow_approach_time = rates[4];
-    m->last_rates.slow_contacts = (long long)rates[5];
+    m->last_rates.slow_contacts = (long long)rates[3];
     m->classes_known =
         classes && n > 0 &&
         host->state_read(host->ctx, "rate_classes", classes, n * sizeof *classes) == 0;

@@ -2273,8 +2273,6 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
   memcpy(s->closing_t, both.closing_t, sizeof s->closing_t);
   r->n_fine = n_fine;
   r->slow_contact_speed = sqrt(st.v_eq2);
-  r->slow_approach_speed = st.approach_v;
-  r->slow_approach_time = st.approach_t;
   r->slow_contacts = st.contacts;
   s->primed = 1;
   s->dt_prev = dt;

@@ -281,11 +281,13 @@ typedef struct sd_dem_rates {
    * tangential slip of its pairs that were slow there (its last velocity
    * is that of its last sub-step only); written for the fine rows only */
   double *mean_motion[6];
-  /* out: the rows that took the fine sub-steps, and the proposal's inputs
-   * of sd_dem_report over the slow pairs and coarse rows alone (the
-   * report's are over all, fine sub-steps included) */
+  /* out: the rows that took the fine sub-steps, and the contacts' inputs to
+   * the proposal (sd_dem_report's contact_speed and contacts) over the slow
+   * pairs and coarse rows alone (the report's are over all, fine sub-steps
+   * included). The slow closing pairs need no bound of their own: the
+   * classes hold every pair that closes fast and soon among the fine ones. */
   size_t n_fine;
-  double slow_contact_speed, slow_approach_speed, slow_approach_time;
+  double slow_contact_speed;
   long long slow_contacts;
 } sd_dem_rates;
 
