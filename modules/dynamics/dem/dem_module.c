@@ -155,7 +155,8 @@ static const slsdem_param_spec dem_params[] = {
      "multi-rate steps (r-RESPA split by pair; module README, \"Multi-rate steps\"): grains "
      "whose contacts or closing pairs need the adaptive step take this many sub-steps per step, "
      "the rest one step this many times longer, as long as their own contacts allow it; 1: one "
-     "rate. Adaptive steps, one thread, the Hertz law without rolling resistance"},
+     "rate. Adaptive steps, one thread, the Hertz law without rolling resistance. Measured on "
+     "the thesis bed: faster in the pour, slower on a settled bed (docs/performance-dynamics.md)"},
     {"census_interval", SLSDEM_PARAM_INT, "0", 0, 1e12, SLSDEM_PARAM_RANGED, NULL, "steps",
      "diagnostic: every this many steps, the step each moving grain would need on its own "
      "(the adaptive rule on its contacts, closing pairs, walls and travel); the metrics "
