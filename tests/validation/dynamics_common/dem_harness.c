@@ -1,6 +1,7 @@
 /* Stand-alone driver of the dynamics.dem kernel (see dem_harness.h). */
 #include "dem_harness.h"
 
+#include <math.h>
 #include <slsdem/errors.h>
 #include <slsdem/random.h>
 #include <stdio.h>
@@ -250,4 +251,37 @@ void cloud_fill(dem_world *w, int nx, int nz, double r, int scene) {
       v[c][i] =
           scene == CLOUD_POUR ? (c == 2 ? -0.5 : 0.0) : 1.0 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
   }
+}
+
+void gas_fill(dem_world *w, double r, int side, double a, int hot_every, double hot, double cold,
+              double *vmax_out) {
+  slsdem_rng g;
+  slsdem_rng_init(&g, 42, 1, 0);
+  double gap = a - 2 * r;
+  for (int i = 0; i < side; i++)
+    for (int j = 0; j < side; j++)
+      for (int k = 0; k < side; k++)
+        world_add(w, (i + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5),
+                  (j + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5),
+                  (k + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5), r, 0);
+  size_t n = w->p.set.n;
+  double *v[3] = {world_real(w, "velocity", 0), world_real(w, "velocity", 1),
+                  world_real(w, "velocity", 2)};
+  double mean[3] = {0, 0, 0}, vmax = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    double scale = hot_every > 0 && i % (size_t)hot_every == 0 ? hot : cold;
+    for (int c = 0; c < 3; c++) {
+      v[c][i] = scale * (slsdem_rng_u01(&g) - 0.5);
+      mean[c] += v[c][i] / (double)n;
+    }
+  }
+  for (size_t i = 0; i < n; i++) {
+    double s2 = 0;
+    for (int c = 0; c < 3; c++) {
+      v[c][i] -= mean[c]; /* no net momentum */
+      s2 += v[c][i] * v[c][i];
+    }
+    vmax = fmax(vmax, sqrt(s2));
+  }
+  *vmax_out = vmax;
 }

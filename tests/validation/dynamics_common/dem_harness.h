@@ -68,6 +68,13 @@ enum { CLOUD_POUR = 0, CLOUD_GAS = 1 };
 void cloud_box(int nx, int nz, double r, double lo[3], double hi[3]);
 void cloud_fill(dem_world *w, int nx, int nz, double r, int scene);
 
+/* Granular gases (validation_dynamics_energy, _multirate): side^3 grains of radius r on a
+ * lattice of spacing a, jittered by 0.2 of the gap, velocities uniform in +-speed/2 per axis
+ * (speed hot for every hot_every-th row, 0: none, cold for the rest), net momentum removed;
+ * the fastest grain's speed in *vmax. Draws from stream (42, 1). */
+void gas_fill(dem_world *w, double r, int side, double a, int hot_every, double hot, double cold,
+              double *vmax_out);
+
 double *world_real(dem_world *w, const char *name, int c);
 /* Kernel views of the current store. */
 void world_arrays(dem_world *w, sd_dem_arrays *a);

@@ -12,7 +12,6 @@
 #include "../dynamics_common/dem_harness.h"
 #include "sd_test.h"
 #include <math.h>
-#include <slsdem/random.h>
 
 int main(void) {
   const double r = 25e-6;
@@ -26,32 +25,9 @@ int main(void) {
   w.mat[0].restitution = 1.0; /* alpha = 0: no damping */
   CHECK(world_prepare(&w) == 0);
   CHECK(w.model.coef[0].alpha == 0.0);
-  slsdem_rng g;
-  slsdem_rng_init(&g, 42, 1, 0);
-  double gap = a - 2 * r;
-  for (int i = 0; i < side; i++)
-    for (int j = 0; j < side; j++)
-      for (int k = 0; k < side; k++)
-        world_add(&w, (i + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5),
-                  (j + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5),
-                  (k + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5), r, 0);
+  double vmax;
+  gas_fill(&w, r, side, a, 0, 0.0, 0.2, &vmax);
   size_t n = w.p.set.n;
-  double *v[3] = {world_real(&w, "velocity", 0), world_real(&w, "velocity", 1),
-                  world_real(&w, "velocity", 2)};
-  double mean[3] = {0, 0, 0}, vmax = 0.0;
-  for (size_t i = 0; i < n; i++)
-    for (int c = 0; c < 3; c++) {
-      v[c][i] = 0.2 * (slsdem_rng_u01(&g) - 0.5);
-      mean[c] += v[c][i] / (double)n;
-    }
-  for (size_t i = 0; i < n; i++) {
-    double s2 = 0;
-    for (int c = 0; c < 3; c++) {
-      v[c][i] -= mean[c]; /* no net momentum */
-      s2 += v[c][i] * v[c][i];
-    }
-    vmax = fmax(vmax, sqrt(s2));
-  }
   double ms = 0.5 * sd_dem_mass(&w.model, r, 0);
   double k = sd_dem_hertz_stiffness(w.model.coef[0].e_star, 0.5 * r);
   double dt = sd_dem_hertz_contact_time(ms, k, 2.0 * vmax) / 400.0;

@@ -25,39 +25,6 @@
 #include "../dynamics_common/pour.h"
 #include "sd_test.h"
 #include <math.h>
-#include <slsdem/random.h>
-
-static void gas_fill(dem_world *w, double r, int side, double a, double *vmax_out) {
-  slsdem_rng g;
-  slsdem_rng_init(&g, 42, 1, 0);
-  double gap = a - 2 * r;
-  for (int i = 0; i < side; i++)
-    for (int j = 0; j < side; j++)
-      for (int k = 0; k < side; k++)
-        world_add(w, (i + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5),
-                  (j + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5),
-                  (k + 0.5) * a + 0.4 * gap * (slsdem_rng_u01(&g) - 0.5), r, 0);
-  size_t n = w->p.set.n;
-  double *v[3] = {world_real(w, "velocity", 0), world_real(w, "velocity", 1),
-                  world_real(w, "velocity", 2)};
-  double mean[3] = {0, 0, 0}, vmax = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    double scale = i % 31 == 0 ? 1.0 : 2e-3; /* rows 0, 31, 62, 93: hot */
-    for (int c = 0; c < 3; c++) {
-      v[c][i] = scale * (slsdem_rng_u01(&g) - 0.5);
-      mean[c] += v[c][i] / (double)n;
-    }
-  }
-  for (size_t i = 0; i < n; i++) {
-    double s2 = 0;
-    for (int c = 0; c < 3; c++) {
-      v[c][i] -= mean[c];
-      s2 += v[c][i] * v[c][i];
-    }
-    vmax = fmax(vmax, sqrt(s2));
-  }
-  *vmax_out = vmax;
-}
 
 static void energy_and_momentum(void) {
   const double r = 25e-6;
@@ -71,7 +38,7 @@ static void energy_and_momentum(void) {
   w.mat[0].restitution = 1.0;
   CHECK(world_prepare(&w) == 0);
   double vmax;
-  gas_fill(&w, r, side, a, &vmax);
+  gas_fill(&w, r, side, a, 31, 1.0, 2e-3, &vmax); /* rows 0, 31, 62, 93: hot */
   size_t n = w.p.set.n;
   double ms = 0.5 * sd_dem_mass(&w.model, r, 0);
   double k = sd_dem_hertz_stiffness(w.model.coef[0].e_star, 0.5 * r);
