@@ -10,6 +10,7 @@
 # and when each code meets slsdem's settle test (kinetic energy per grain below
 # settle_energy, mean min(1, |F|/mg) below settle_force_ratio).
 # usage: e2e_compare.sh SLSDEM [DT_FRACTION [LMP]]   (needs /usr/bin/python3 with h5py)
+# E2E_KEEP=DIR keeps stage 1's checkpoint (ck1.h5, at its end) and stage 2's outputs there.
 set -e
 slsdem=${1:?usage: e2e_compare.sh path/to/slsdem [dt_fraction [lmp]]}
 slsdem=$(cd "$(dirname "$slsdem")" && pwd)/$(basename "$slsdem") # the jobs run in their own dirs
@@ -66,6 +67,7 @@ print(round(h5py.File(sys.argv[1], "r").attrs["time"] / float(sys.argv[2]) * 20)
   sleep 1
 done
 wait "$time_pid"
+[ -n "${E2E_KEEP:-}" ] && mkdir -p "$E2E_KEEP" && cp "$work/s1/ck.h5" "$E2E_KEEP/ck1.h5"
 s1_steps=$(metric "$work/s1/m.tsv" dynamics.dem.steps)
 s1_ps=$(metric "$work/s1/m.tsv" dynamics.dem.particle_steps)
 s1_cs=$(metric "$work/s1/m.tsv" dynamics.dem.coasting_steps)
@@ -118,6 +120,7 @@ fi
 (cd "$work/s2" && /usr/bin/time -f "%e s wall %U s user" "$slsdem" run "$pipe" --quiet --threads 1 \
   --restart "$work/s1/ck.h5" --set run.end_time="$t_end" --set modules.dynamics.dem.dt_fraction="$frac" --metrics-tsv m.tsv \
   > out.txt 2> time.txt)
+[ -n "${E2E_KEEP:-}" ] && cp "$work/s2/bed_pa12.h5" "$work/s2/m.tsv" "$E2E_KEEP/"
 all_steps=$(metric "$work/s2/m.tsv" dynamics.dem.steps)
 all_ps=$(metric "$work/s2/m.tsv" dynamics.dem.particle_steps)
 all_cs=$(metric "$work/s2/m.tsv" dynamics.dem.coasting_steps)
