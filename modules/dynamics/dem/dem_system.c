@@ -362,8 +362,6 @@ static inline int closing_bin_of_ratio(double num, double den) {
 static inline void note_approach(step_stats *st, double dx, double dy, double dz, double d2,
                                  double rs, const double *vi, const double *vj) {
   double dot = dx * (vi[0] - vj[0]) + dy * (vi[1] - vj[1]) + dz * (vi[2] - vj[2]);
-  if (!(dot > 0.0))
-    return;
   /* The closing speed is dot / d and the time to contact (d - rs) d / dot.
    * Most pairs change neither the largest speed nor their bin's shortest
    * time, so the square root and the divisions are taken only for a pair
@@ -377,7 +375,9 @@ static inline void note_approach(step_stats *st, double dx, double dy, double dz
   double av = st->approach_v, at = st->closing_t[k];
   int speed = dot * dot * margin > av * av * d2;
   int time = !(d2 - rs * rs >= 2.0 * dot * at * margin);
-  if (!(speed | time))
+  /* one branch, rarely taken: whether a pair closes is a coin toss that a
+   * branch of its own mispredicts */
+  if (!((dot > 0.0) & (speed | time)))
     return;
   double d = sqrt(d2);
   double w = dot / d;
@@ -490,20 +490,24 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
 /* A wall not touched (overlap delta <= 0) that the grain closes on at speed
  * towards: for the step proposal. */
 static inline void note_wall_approach(step_stats *st, double delta, double towards) {
-  if (towards > 0.0) {
-    if (towards > st->approach_v)
-      st->approach_v = towards;
-    int k = closing_bin_of_ratio(towards * towards, 1.0);
-    /* divide only when the quotient can be a new minimum (the margin keeps
-     * every candidate the rounding of the product could hide) */
-    double at = st->closing_t[k] > st->approach_t ? st->closing_t[k] : st->approach_t;
-    if (!(-delta > at * towards * (1.0 + 1e-9))) {
-      double tgap = -delta / towards;
-      if (tgap < st->approach_t)
-        st->approach_t = tgap;
-      if (tgap < st->closing_t[k])
-        st->closing_t[k] = tgap;
-    }
+  int k = closing_bin_of_ratio(towards * towards, 1.0);
+  /* divide only when the quotient can be a new minimum (the margin keeps
+   * every candidate the rounding of the product could hide) */
+  double at = st->closing_t[k] > st->approach_t ? st->closing_t[k] : st->approach_t;
+  int faster = towards > st->approach_v;
+  int sooner = !(-delta > at * towards * (1.0 + 1e-9));
+  /* one branch, rarely taken (as in note_approach): whether a grain of a
+   * ringing bed moves towards the floor is a coin toss */
+  if (!((towards > 0.0) & (faster | sooner)))
+    return;
+  if (faster)
+    st->approach_v = towards;
+  if (sooner) {
+    double tgap = -delta / towards;
+    if (tgap < st->approach_t)
+      st->approach_t = tgap;
+    if (tgap < st->closing_t[k])
+      st->closing_t[k] = tgap;
   }
 }
 
@@ -511,6 +515,34 @@ static inline void note_wall_approach(step_stats *st, double delta, double towar
  * axis ax; the closing speed on it is -v[ax] (side 0) or v[ax] (side 1). */
 static inline double wall_gap(const sd_dem_model *m, const double pos[3], int ax, int side) {
   return side == 0 ? pos[ax] - m->lo[ax] : m->hi[ax] - pos[ax];
+}
+
+/* A row's mass, inverse mass and inverse moment of inertia, computed anew
+ * only when its radius or material differ from the last row's: the two
+ * dependent divisions per row and pass held a fifth of the finishing pass's
+ * samples in a landing bed. The same expressions, so the same bits. */
+typedef struct row_inertia {
+  double r;
+  int32_t mat;
+  double m, im, ii;
+} row_inertia;
+
+static inline void row_inertia_init(row_inertia *c) {
+  c->r = -1.0; /* matches no radius */
+  c->mat = -1;
+  c->m = c->im = c->ii = 0.0;
+}
+
+static inline const row_inertia *inertia_of(const sd_dem_model *m, row_inertia *c, double r,
+                                            int32_t mat) {
+  if (!(r == c->r && mat == c->mat)) {
+    c->r = r;
+    c->mat = mat;
+    c->m = sd_dem_mass(m, r, mat);
+    c->im = 1.0 / c->m;
+    c->ii = c->im / (0.4 * r * r);
+  }
+  return c;
 }
 
 /* What particle_prepare notes of a coasting row (its walls' approach, from
@@ -543,16 +575,16 @@ static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, 
 
 static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
                                       double half_prev, int rot, double *P, double *F,
-                                      step_stats *st) {
+                                      step_stats *st, row_inertia *memo) {
   double *pk = P + PK * i;
-  double ri = a->r[i];
-  double mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
+  const row_inertia *in = inertia_of(m, memo, a->r[i], a->mat[i]);
+  double im = in->im;
   double *v = pk + PK_VP;
   v[0] = a->vx[i] + half_prev * a->fx[i] * im;
   v[1] = a->vy[i] + half_prev * a->fy[i] * im;
   v[2] = a->vz[i] + half_prev * a->fz[i] * im;
   if (rot) {
-    double ii = im / (0.4 * ri * ri);
+    double ii = in->ii;
     v[3] = a->wx[i] + half_prev * a->tx[i] * ii;
     v[4] = a->wy[i] + half_prev * a->ty[i] * ii;
     v[5] = a->wz[i] + half_prev * a->tz[i] * ii;
@@ -678,14 +710,15 @@ static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, 
  * row found on a wall after all is taken out of free flight (*breaks). */
 static inline double prepare_row(const sd_dem_model *m, sd_dem_arrays *a, size_t i,
                                  double half_prev, int rot, double *P, double *F, step_stats *st,
-                                 size_t *breaks) {
+                                 size_t *breaks, row_inertia *memo) {
   if (a->coast && a->coast[i]) {
-    if (!coast_prepare(m, a, i, half_prev, a->r[i], 1.0 / sd_dem_mass(m, a->r[i], a->mat[i]), st))
+    if (!coast_prepare(m, a, i, half_prev, a->r[i], inertia_of(m, memo, a->r[i], a->mat[i])->im,
+                       st))
       return 0.0;
     a->coast[i] = 0;
     ++*breaks;
   }
-  return particle_prepare(m, a, i, half_prev, rot, P, F, st);
+  return particle_prepare(m, a, i, half_prev, rot, P, F, st, memo);
 }
 
 static inline void stats_merge(step_stats *into, const step_stats *from) {
@@ -1243,13 +1276,14 @@ static inline void store_force(sd_dem_arrays *a, size_t i, const double *fk, int
 static inline __attribute__((always_inline)) row_sums
 kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, const double *fk,
            const double *fk_close, const double *fk_open, double half_prev, double h, double dt,
-           int rot, int energies, double g_norm, int store_f, int spin) {
+           int rot, int energies, double g_norm, int store_f, int spin, const row_inertia *in) {
   /* fk is the force stored and weighed against the weight; fk_close completes
    * v_n and fk_open kicks it on (NULL: fk; multi-rate steps weigh the fast
    * part of the force differently in the two halves) */
   const double *fc = fk_close ? fk_close : fk, *fo = fk_open ? fk_open : fk;
   row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0};
-  double mi = pk[4], im = 1.0 / mi;
+  /* in: of the row's radius pk[3] and material (its mass is pk[4]) */
+  double mi = in->m, im = in->im;
   if (store_f)
     store_force(a, i, fk, rot);
   if (g_norm > 0.0 && !a->no_balance) {
@@ -1287,7 +1321,7 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
     acc.bad = 1;
   if (rot) {
     /* without spin (no torque) the spin stays: w + 0 is w, but for the sign of a zero */
-    double ri = pk[3], ii = spin ? im / (0.4 * ri * ri) : 0.0;
+    double ri = pk[3], ii = spin ? in->ii : 0.0;
     double wx = a->wx[i], wy = a->wy[i], wz = a->wz[i];
     if (spin) {
       wx += half_prev * fc[3] * ii;
@@ -1621,11 +1655,14 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
   uint8_t *coast = a->coast;
   chunk_sums_init(out);
   pass_sums *sum = &out->sum;
+  row_inertia memo;
+  row_inertia_init(&memo);
   for (size_t i = r0; i < r1; i++) {
+    const row_inertia *in = inertia_of(m, &memo, a->r[i], a->mat[i]);
     if (coast && coast[i]) {
       /* free flight: the force is m g and nothing else, computed as the full
        * pass would, so the bits are the same; no packed row, no pairs */
-      double ri = a->r[i], mi = sd_dem_mass(m, ri, a->mat[i]);
+      double ri = a->r[i], mi = in->m;
       const double pk[5] = {a->x[i], a->y[i], a->z[i], ri, mi};
       const double fk[6] = {
           mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2], 0.0, 0.0, 0.0};
@@ -1634,15 +1671,15 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
        * anew after every rebuild, and so after a restore) */
       const int store_f = coast[i] == 1;
       sums_add(sum, kick_drift(m, a, i, pk, fk, NULL, NULL, half_prev, h, dt, rot, energies, g_norm,
-                               store_f, 0));
+                               store_f, 0, in));
       if (store_f)
         coast[i] = 2;
       out->moving++;
       out->coasting++;
-      if (coast_prepare(m, a, i, h, ri, 1.0 / mi, &out->pre)) {
+      if (coast_prepare(m, a, i, h, ri, in->im, &out->pre)) {
         coast[i] = 0; /* on a wall after all: the next step takes it in full */
         out->pre_breaks++;
-        out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+        out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre, &memo);
       }
       continue;
     }
@@ -1654,7 +1691,7 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
         a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
       if (energies)
         sum->gpe -= pk[4] * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
-      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre, &memo);
       continue;
     }
     out->moving++;
@@ -1672,21 +1709,21 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
         for (int c = 0; c < FK; c++)
           f_open[c] = fk[c] - (1.0 - fc->rho) * mr->acc_now[FK * i + c];
       sums_add(sum, kick_drift(m, a, i, pk, fk, f_close, f_open, half_prev, h,
-                               mr->now[i] ? fc->dt_fine : dt, rot, energies, g_norm, 1, 1));
+                               mr->now[i] ? fc->dt_fine : dt, rot, energies, g_norm, 1, 1, in));
       if (mr->now[i])
         continue; /* its fine sub-steps move it on and prepare its row */
     } else
       sums_add(sum, kick_drift(m, a, i, pk, fk, NULL, NULL, half_prev, h, dt, rot, energies, g_norm,
-                               1, 1));
+                               1, 1, in));
     /* the next step's rows, while this particle is in cache; overwrites pk
      * and fk, read above */
     if (mr) {
       step_stats w;
       stats_init(&w);
-      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &w);
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &w, &memo);
       rate_prepared(mr, i, F, 0, &w, &out->pre, &out->pre_fast);
     } else
-      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre);
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre, &memo);
   }
 }
 
@@ -1763,15 +1800,19 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     {
       step_stats local;
       stats_init(&local);
+      row_inertia memo;
+      row_inertia_init(&memo);
 #pragma omp for schedule(static) reduction(+ : breaks)
       for (size_t i = 0; i < n; i++)
-        (void)prepare_row(m, a, i, half_prev, rot, P, F, &local, &breaks);
+        (void)prepare_row(m, a, i, half_prev, rot, P, F, &local, &breaks, &memo);
 #pragma omp critical
       stats_merge(&st, &local);
     }
   } else {
+    row_inertia memo;
+    row_inertia_init(&memo);
     for (size_t i = 0; i < n; i++)
-      wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &st, &breaks);
+      wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &st, &breaks, &memo);
   }
   s->prepared = 0;
 
@@ -2150,10 +2191,12 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     wall_e = s->pre_wall_e;
     breaks = s->pre_breaks;
   } else {
+    row_inertia memo;
+    row_inertia_init(&memo);
     for (size_t i = 0; i < n; i++) {
       step_stats w;
       stats_init(&w);
-      wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &w, &breaks);
+      wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &w, &breaks, &memo);
       stats_merge(now[i] ? &fast : &st, &w);
       if (a->coast && a->coast[i])
         continue;
