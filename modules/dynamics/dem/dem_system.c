@@ -571,7 +571,7 @@ static inline int coast_prepare(const sd_dem_model *m, const sd_dem_arrays *a, s
 /* Gravity, walls and blade of particle i into F (force, torque); fills its
  * packed row. Returns the elastic energy stored in its wall contacts. */
 static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i, double *P,
-                                 double *F, step_stats *st);
+                                 double *F, step_stats *st, double mi);
 
 static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i,
                                       double half_prev, int rot, double *P, double *F,
@@ -590,16 +590,15 @@ static inline double particle_prepare(const sd_dem_model *m, const sd_dem_arrays
     v[5] = a->wz[i] + half_prev * a->tz[i] * ii;
   } else
     v[3] = v[4] = v[5] = 0.0;
-  return row_prepare(m, a, i, P, F, st);
+  return row_prepare(m, a, i, P, F, st, in->m);
 }
 
 /* The rest of particle_prepare, with the predicted velocity and spin already
- * in the packed row. */
+ * in the packed row; mi is its mass (sd_dem_mass). */
 static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, size_t i, double *P,
-                                 double *F, step_stats *st) {
+                                 double *F, step_stats *st, double mi) {
   double *pk = P + PK * i, *fk = F + FK * i;
   double ri = a->r[i];
-  double mi = sd_dem_mass(m, ri, a->mat[i]);
   pk[0] = a->x[i];
   pk[1] = a->y[i];
   pk[2] = a->z[i];
@@ -2259,7 +2258,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
         v[3] = v[4] = v[5] = 0.0;
       step_stats w;
       stats_init(&w);
-      (void)row_prepare(m, a, i, P, F, &w);
+      (void)row_prepare(m, a, i, P, F, &w, sd_dem_mass(m, ri, a->mat[i]));
       rate_wall_mark(&mr, i, &w);
       w.contacts = 0; /* counted once per step, at its start */
       stats_merge(&fast, &w);
@@ -2300,7 +2299,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
       v[3] = v[4] = v[5] = 0.0;
     step_stats w;
     stats_init(&w);
-    all.pre_wall_e += row_prepare(m, a, i, P, F, &w);
+    all.pre_wall_e += row_prepare(m, a, i, P, F, &w, sd_dem_mass(m, ri, a->mat[i]));
     rate_prepared(&mr, i, F, 1, &w, &all.pre, &all.pre_fast);
   }
 
