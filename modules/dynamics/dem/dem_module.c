@@ -15,6 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* the adaptive step grows by at most this factor from one step to the next */
+#define STEP_GROWTH 1.2
+
 typedef struct dem_module {
   sd_dem_model model;
   sd_dem_material *mat;
@@ -243,6 +246,9 @@ static int dem_create(const slsdem_host *host, void **self) {
   m->fraction_collision = host->param_real(ctx, "dt_fraction");
   m->fraction_rayleigh = host->param_real(ctx, "rayleigh_fraction");
   m->adaptive = strcmp(host->param_string(ctx, "step"), "adaptive") == 0;
+  /* the kernel leaves out of the closing stats the pairs whose bound this
+   * cap makes moot (sd_dem_model.growth_cap) */
+  m->model.growth_cap = m->adaptive ? STEP_GROWTH : 0.0;
   m->rayleigh_given = host->param_given(ctx, "rayleigh_fraction");
   m->displacement = host->param_real(ctx, "displacement");
   m->settle_energy = host->param_real(ctx, "settle_energy");
@@ -472,7 +478,7 @@ static double adaptive_dt(const dem_module *m) {
   /* growth of at most 20 % per step: one quiet step does not license a
    * jump, and the neighbour list's early rebuild allows for 25 % */
   if (m->last_dt > 0.0)
-    dt = fmin(dt, 1.2 * m->last_dt);
+    dt = fmin(dt, STEP_GROWTH * m->last_dt);
   return dt;
 }
 

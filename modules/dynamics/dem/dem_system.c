@@ -324,6 +324,18 @@ static inline void stats_init(step_stats *st) {
   for (int k = 0; k < SD_DEM_CLOSING_BINS; k++)
     st->closing_t[k] = INFINITY;
   st->contacts = 0;
+  st->horizon = INFINITY;
+}
+
+/* The stats' horizon for the pairs of a step of length dt measured at its
+ * start, and for walls noted at its end for the next step (which is at most
+ * growth_cap dt long): sd_dem_model.growth_cap. */
+static inline double pair_horizon(const sd_dem_model *m, double dt) {
+  return m->growth_cap > 0.0 ? (1.0 + 2.0 * m->growth_cap) * dt : INFINITY;
+}
+
+static inline double next_horizon(const sd_dem_model *m, double dt) {
+  return m->growth_cap > 0.0 ? pair_horizon(m, m->growth_cap * dt) : INFINITY;
 }
 
 /* Velocity of i's contact point relative to j's: rows vi, vj hold velocity
@@ -371,18 +383,25 @@ static inline void note_approach(step_stats *st, double dx, double dy, double dz
    * exponents of dot^2 and d2, one above the speed's own at most (so its top
    * speed is at least the pair's). */
   const double margin = 1.0 + 1e-9;
-  int k = closing_bin_of_ratio(dot * dot, d2);
-  double av = st->approach_v, at = st->closing_t[k];
+  double av = st->approach_v;
   int speed = dot * dot * margin > av * av * d2;
-  int time = !(d2 - rs * rs >= 2.0 * dot * at * margin);
   /* one branch, rarely taken: whether a pair closes is a coin toss that a
-   * branch of its own mispredicts */
-  if (!((dot > 0.0) & (speed | time)))
+   * branch of its own mispredicts; and most closing pairs are beyond the
+   * horizon, which is tested before the bin (its load waits on the bin) */
+  int near = !(d2 - rs * rs >= 2.0 * dot * st->horizon * margin);
+  if (!((dot > 0.0) & (speed | near)))
+    return;
+  int k = closing_bin_of_ratio(dot * dot, d2);
+  double at = st->closing_t[k];
+  int time = near & !(d2 - rs * rs >= 2.0 * dot * at * margin);
+  if (!(speed | time))
     return;
   double d = sqrt(d2);
   double w = dot / d;
   if (w > av)
     st->approach_v = w;
+  if (!time) /* the times are not shorter (approach_t <= at) */
+    return;
   double tgap = (d - rs) / w;
   if (tgap < st->approach_t)
     st->approach_t = tgap;
@@ -490,19 +509,19 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
 /* A wall not touched (overlap delta <= 0) that the grain closes on at speed
  * towards: for the step proposal. */
 static inline void note_wall_approach(step_stats *st, double delta, double towards) {
+  /* one branch, rarely taken (as in note_approach): whether a grain of a
+   * ringing bed moves towards the floor is a coin toss */
+  int faster = towards > st->approach_v;
+  int near = !(-delta > st->horizon * towards * (1.0 + 1e-9));
+  if (!((towards > 0.0) & (faster | near)))
+    return;
+  if (faster)
+    st->approach_v = towards;
   int k = closing_bin_of_ratio(towards * towards, 1.0);
   /* divide only when the quotient can be a new minimum (the margin keeps
    * every candidate the rounding of the product could hide) */
   double at = st->closing_t[k] > st->approach_t ? st->closing_t[k] : st->approach_t;
-  int faster = towards > st->approach_v;
-  int sooner = !(-delta > at * towards * (1.0 + 1e-9));
-  /* one branch, rarely taken (as in note_approach): whether a grain of a
-   * ringing bed moves towards the floor is a coin toss */
-  if (!((towards > 0.0) & (faster | sooner)))
-    return;
-  if (faster)
-    st->approach_v = towards;
-  if (sooner) {
+  if (near & !(-delta > at * towards * (1.0 + 1e-9))) {
     double tgap = -delta / towards;
     if (tgap < st->approach_t)
       st->approach_t = tgap;
@@ -1614,6 +1633,7 @@ typedef struct finish_ctx {
    * and of this one, and this one's fine step */
   const rate_ctx *mr;
   double rho_prev, rho, dt_fine;
+  double pre_horizon; /* of the walls noted for the next step (next_horizon) */
 } finish_ctx;
 
 /* What a prepared row's walls tell the next step's classes: a wall contact
@@ -1653,6 +1673,7 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
   const int rot = fc->rot, energies = fc->energies;
   uint8_t *coast = a->coast;
   chunk_sums_init(out);
+  out->pre.horizon = out->pre_fast.horizon = fc->pre_horizon;
   pass_sums *sum = &out->sum;
   row_inertia memo;
   row_inertia_init(&memo);
@@ -1785,13 +1806,16 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   size_t breaks = 0; /* coasting rows found on a wall */
   step_stats st;
   stats_init(&st);
+  const double horizon = pair_horizon(m, dt);
+  st.horizon = horizon;
 
   /* 1. packed rows, predicted velocities, gravity and walls (per particle),
    * unless the last step prepared them */
   double wall_e = 0.0;
   const int reuse = a->continues && s->prepared && s->prepared_n == n;
   if (reuse) {
-    st = s->pre;
+    st = s->pre; /* its walls were noted with the next_horizon of the last step */
+    st.horizon = horizon;
     wall_e = s->pre_wall_e;
     breaks = s->pre_breaks;
   } else if (par_particles) {
@@ -1799,6 +1823,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     {
       step_stats local;
       stats_init(&local);
+      local.horizon = horizon;
       row_inertia memo;
       row_inertia_init(&memo);
 #pragma omp for schedule(static) reduction(+ : breaks)
@@ -1859,6 +1884,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     {
       step_stats local;
       stats_init(&local);
+      local.horizon = horizon;
       if (blocked) {
         contact_block b;
         pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0};
@@ -1938,8 +1964,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     s->cap_chunks = n_chunks;
   }
   chunk_sums *chunks = s->chunks;
-  const finish_ctx fc = {m,   a,        P,      F,    half_prev, 0.5 * dt, dt,
-                         rot, energies, g_norm, NULL, 1.0,       1.0,      dt};
+  const finish_ctx fc = {m,      a,    P,   F,   half_prev, 0.5 * dt,           dt, rot, energies,
+                         g_norm, NULL, 1.0, 1.0, dt,        next_horizon(m, dt)};
   if (owner_mode) {
     sd_dem_owned *o = &s->owned;
     const int hist_on = a->hx != NULL;
@@ -1947,6 +1973,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     {
       step_stats local;
       stats_init(&local);
+      local.horizon = horizon;
       contact_block b;
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
         double t0 = wall_seconds();
@@ -2221,8 +2248,8 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
    * their first sub-step, prepare the coarse rows' next step */
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
-  const finish_ctx fc = {m,   a,        P,      F,   half_prev, 0.5 * dt, dt,
-                         rot, energies, g_norm, &mr, rho_prev,  1.0 / R,  h};
+  const finish_ctx fc = {m,        a,      P,   F,        half_prev, 0.5 * dt, dt,      rot,
+                         energies, g_norm, &mr, rho_prev, 1.0 / R,   h,        INFINITY};
   chunk_sums all;
   finish_rows(&fc, 0, n, &all);
   pass_sums sum = all.sum;

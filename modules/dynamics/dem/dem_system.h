@@ -48,6 +48,13 @@ typedef struct sd_dem_model {
    * edge), moving at blade_v along +x; grains touch it like a wall */
   int blade;
   double blade_x, blade_z, blade_v;
+  /* the caller's cap on the growth of the adaptive step from one step to the
+   * next (dynamics.dem: 1.2), 0: none. With a cap g, a pair or wall whose gap
+   * takes at least (1 + 2 g) dt to close at its closing speed is left out of
+   * sd_dem_stats.closing_t and approach_t: the bound it gives,
+   * max((t - dt) / 2, ...) (sd_dem_closing_dt), is above g dt and cannot
+   * bind. The largest closing speed still counts every pair. */
+  double growth_cap;
   int32_t n_materials;
   sd_dem_material *mat;   /* n_materials */
   sd_dem_coef *coef;      /* n_materials^2, [a * n + b] */
@@ -152,6 +159,9 @@ typedef struct sd_dem_stats {
    * 30 um above the floor and a slow pair almost touching) */
   double closing_t[SD_DEM_CLOSING_BINS];
   long long contacts;
+  /* pairs and walls whose time to contact is at least this are left out of
+   * approach_t and closing_t (sd_dem_model.growth_cap; INFINITY: none) */
+  double horizon;
 } sd_dem_stats;
 
 /* Doubles per particle of the kernel's scratch rows (packed row, force accumulators). */
