@@ -1261,7 +1261,7 @@ typedef struct row_sums {
 } row_sums;
 
 /* Completes v_n of moving row i from its new force and torque fk[6], takes
- * its energies, then kicks and drifts it. pk: position (3), radius, mass. One
+ * its energies, then kicks and drifts it. pk: position (3), radius; in: its inertia. One
  * body for the full and the coasting pass, so both give the same bits. */
 /* The report's sums over the moving rows, in row order. */
 typedef struct pass_sums {
@@ -1300,7 +1300,6 @@ kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i, const double *pk, 
    * part of the force differently in the two halves) */
   const double *fc = fk_close ? fk_close : fk, *fo = fk_open ? fk_open : fk;
   row_sums acc = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0};
-  /* in: of the row's radius pk[3] and material (its mass is pk[4]) */
   double mi = in->m, im = in->im;
   if (store_f)
     store_force(a, i, fk, rot);
@@ -1683,7 +1682,7 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
       /* free flight: the force is m g and nothing else, computed as the full
        * pass would, so the bits are the same; no packed row, no pairs */
       double ri = a->r[i], mi = in->m;
-      const double pk[5] = {a->x[i], a->y[i], a->z[i], ri, mi};
+      const double pk[4] = {a->x[i], a->y[i], a->z[i], ri};
       const double fk[6] = {
           mi * m->gravity[0], mi * m->gravity[1], mi * m->gravity[2], 0.0, 0.0, 0.0};
       /* a row marked 1 gets its force and torque stored once, then is
@@ -2111,8 +2110,10 @@ static inline void mean_motion_add(double *const *mm, const sd_dem_arrays *a, si
 /* One fine sub-step's kick and drift of row i under its fast force fk (the
  * closing half of one sub-step and the opening half of the next). */
 static inline void fine_kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size_t i,
-                                   const double *fk, double h, int rot, pass_sums *sum) {
-  double ri = a->r[i], mi = sd_dem_mass(m, ri, a->mat[i]), im = 1.0 / mi;
+                                   const double *fk, double h, int rot, pass_sums *sum,
+                                   row_inertia *memo) {
+  const row_inertia *in = inertia_of(m, memo, a->r[i], a->mat[i]);
+  double im = in->im;
   double vx = a->vx[i] + h * fk[0] * im;
   double vy = a->vy[i] + h * fk[1] * im;
   double vz = a->vz[i] + h * fk[2] * im;
@@ -2133,7 +2134,7 @@ static inline void fine_kick_drift(const sd_dem_model *m, sd_dem_arrays *a, size
   a->y[i] = p[1];
   a->z[i] = p[2];
   if (rot) {
-    double ii = im / (0.4 * ri * ri);
+    double ii = in->ii;
     a->wx[i] += h * fk[3] * ii;
     a->wy[i] += h * fk[4] * ii;
     a->wz[i] += h * fk[5] * ii;
@@ -2267,17 +2268,20 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
       F[FK * i + c] = s->acc_now[FK * i + c];
     mean_motion_add(r->mean_motion, a, i, rot, share, 1);
   }
+  row_inertia memo;
+  row_inertia_init(&memo);
   for (int sub = 1; sub < R; sub++) {
     for (size_t k = 0; k < n_fine; k++) {
       size_t i = fine[k];
       double *pk = P + PK * i, *fk = F + FK * i;
-      double ri = a->r[i], im = 1.0 / sd_dem_mass(m, ri, a->mat[i]);
+      const row_inertia *in = inertia_of(m, &memo, a->r[i], a->mat[i]);
+      double im = in->im;
       double *v = pk + PK_VP;
       v[0] = a->vx[i] + 0.5 * h * fk[0] * im;
       v[1] = a->vy[i] + 0.5 * h * fk[1] * im;
       v[2] = a->vz[i] + 0.5 * h * fk[2] * im;
       if (rot) {
-        double ii = im / (0.4 * ri * ri);
+        double ii = in->ii;
         v[3] = a->wx[i] + 0.5 * h * fk[3] * ii;
         v[4] = a->wy[i] + 0.5 * h * fk[4] * ii;
         v[5] = a->wz[i] + 0.5 * h * fk[5] * ii;
@@ -2285,7 +2289,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
         v[3] = v[4] = v[5] = 0.0;
       step_stats w;
       stats_init(&w);
-      (void)row_prepare(m, a, i, P, F, &w, sd_dem_mass(m, ri, a->mat[i]));
+      (void)row_prepare(m, a, i, P, F, &w, in->m);
       rate_wall_mark(&mr, i, &w);
       w.contacts = 0; /* counted once per step, at its start */
       stats_merge(&fast, &w);
@@ -2296,7 +2300,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     (void)hertz_pairs(m, a, P, fq, 0, nq, h, rot, block_fn, &b, &fsink, &fast, NULL, &inner);
     fast.contacts = counted;
     for (size_t k = 0; k < n_fine; k++) {
-      fine_kick_drift(m, a, fine[k], F + FK * fine[k], h, rot, &sum);
+      fine_kick_drift(m, a, fine[k], F + FK * fine[k], h, rot, &sum, &memo);
       mean_motion_add(r->mean_motion, a, fine[k], rot, share, 0);
     }
   }
@@ -2306,7 +2310,8 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     size_t i = fine[k];
     double *pk = P + PK * i, *fk = F + FK * i;
     const double *C = s->acc_now + FK * i;
-    double ri = a->r[i], im = 1.0 / sd_dem_mass(m, ri, a->mat[i]);
+    const row_inertia *in = inertia_of(m, &memo, a->r[i], a->mat[i]);
+    double im = in->im;
     const double tot[6] = {a->fx[i],
                            a->fy[i],
                            a->fz[i],
@@ -2318,7 +2323,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     v[1] = a->vy[i] + (0.5 * h * fk[1] + 0.5 * dt * (tot[1] - C[1])) * im;
     v[2] = a->vz[i] + (0.5 * h * fk[2] + 0.5 * dt * (tot[2] - C[2])) * im;
     if (rot) {
-      double ii = im / (0.4 * ri * ri);
+      double ii = in->ii;
       v[3] = a->wx[i] + (0.5 * h * fk[3] + 0.5 * dt * (tot[3] - C[3])) * ii;
       v[4] = a->wy[i] + (0.5 * h * fk[4] + 0.5 * dt * (tot[4] - C[4])) * ii;
       v[5] = a->wz[i] + (0.5 * h * fk[5] + 0.5 * dt * (tot[5] - C[5])) * ii;
@@ -2326,7 +2331,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
       v[3] = v[4] = v[5] = 0.0;
     step_stats w;
     stats_init(&w);
-    all.pre_wall_e += row_prepare(m, a, i, P, F, &w, sd_dem_mass(m, ri, a->mat[i]));
+    all.pre_wall_e += row_prepare(m, a, i, P, F, &w, in->m);
     rate_prepared(&mr, i, F, 1, &w, &all.pre, &all.pre_fast);
   }
 
