@@ -14,6 +14,7 @@
 #include "system.h"
 #include "thermal.h"
 
+#include "../common/bench_median.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,16 +25,6 @@ static double now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 typedef struct material {
@@ -226,8 +217,8 @@ static void cost_per_particle_step(const material *mt, double r, double T0, int 
   }
   printf("%-6s %6zu particles: explicit %.1f ns per particle-substep (limit %.3e s); implicit at "
          "%gx the limit %.2f us per particle-step (%ld Newton, %ld CG iterations)\n",
-         mt->name, b.n, 1e9 * median(t_ex, repeats), limit, implicit_dt_factor,
-         1e6 * median(t_im, repeats), newton, cg);
+         mt->name, b.n, 1e9 * bench_median(t_ex, repeats), limit, implicit_dt_factor,
+         1e6 * bench_median(t_im, repeats), newton, cg);
   bed_free(&b);
 }
 
@@ -251,7 +242,7 @@ static void error_table(const char *title, int nx, int ny, int nz, double r, con
       }
       printf("  %-10s  %.1e  %6ld  %9ld  %6ld  %7ld  %10.3f  %11.3f  %8.4f%s\n", scheme[implicit],
              dts[k], rr.steps, rr.substeps, rr.newton, rr.cg, rr.peak, fabs(rr.peak - ref.peak),
-             median(secs, repeats), rr.failed ? "  (failed)" : "");
+             bench_median(secs, repeats), rr.failed ? "  (failed)" : "");
     }
 }
 

@@ -14,6 +14,7 @@
 #include "checkpoint.h"
 #include "output.h"
 
+#include "../common/bench_median.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,16 +27,6 @@ static double now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp_double);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 static void die(const char *what, sd_diag *diag) {
@@ -129,7 +120,8 @@ int main(int argc, char **argv) {
       sd_blobs_free(b, nb);
     }
     unlink(ckpt);
-    double mf = median(tf, REPEATS), mw = median(tw, REPEATS), mr = median(tr, REPEATS);
+    double mf = bench_median(tf, REPEATS), mw = bench_median(tw, REPEATS),
+           mr = bench_median(tr, REPEATS);
     printf("%10zu %12.2f %12.5f %10.0f | %12.5f %10.0f | %12.5f %10.0f\n", n, mb, mf, mb / mf, mw,
            mb / mw, mr, mb / mr);
     fflush(stdout);

@@ -34,6 +34,7 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
+#include "../common/bench_median.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,16 +44,6 @@ static double now(clockid_t c) {
   struct timespec t;
   clock_gettime(c, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 static void reference_medium(rad_medium *m, int threads) {
@@ -198,7 +189,7 @@ int main(int argc, char **argv) {
       c[k] = 2.0 / (c1 - c0);
       rad_slab_result_free(&r);
     }
-    printf("%7d  %16.2f  %26.2f\n", th, median(w, reps), median(c, reps));
+    printf("%7d  %16.2f  %26.2f\n", th, bench_median(w, reps), bench_median(c, reps));
   }
   if (slab_only)
     return 0;
@@ -231,7 +222,7 @@ int main(int argc, char **argv) {
              T = rad_tally_mean(&keep.tally, RAD_T_TRANSMITTED);
       printf("%-9lld  %.5f  %.2e  %.2e  %.5f  %.2e  %.2e  %.4f\n", (long long)N, R,
              fabs(R - 0.09739), rad_tally_se(&keep.tally, RAD_T_DIFFUSE), T, fabs(T - 0.66096),
-             rad_tally_se(&keep.tally, RAD_T_TRANSMITTED), median(sec, reps));
+             rad_tally_se(&keep.tally, RAD_T_TRANSMITTED), bench_median(sec, reps));
       rad_slab_result_free(&keep);
     }
   }
@@ -253,7 +244,7 @@ int main(int argc, char **argv) {
     tb[k] = now(CLOCK_MONOTONIC) - w0;
   }
   printf("particles %lld, voxels %d x %d x %d; grid build (1 thread) %.1f ms\n", (long long)n,
-         bed.nx, bed.ny, bed.nz, 1e3 * median(tb, reps));
+         bed.nx, bed.ny, bed.nz, 1e3 * bench_median(tb, reps));
   double *dep = calloc((size_t)n, sizeof(double));
   rad_beam_spot spot = {100e-6, 100e-6, 50.8e-6};
   double ta[64], tl[64];
@@ -268,7 +259,7 @@ int main(int argc, char **argv) {
     tl[k] = w2 - w1;
   }
   printf("surface_gaussian per step %.3f ms, beer_lambert per step %.3f ms (grid cached)\n",
-         1e3 * median(ta, reps), 1e3 * median(tl, reps));
+         1e3 * bench_median(ta, reps), 1e3 * bench_median(tl, reps));
   rad_geometry geo = {{0, 0}, {200e-6, 200e-6}, {1, 1}, rad_bed_thickness, rad_bed_owner, &bed};
   printf("threads  Mpackets/s(wall)  Mpackets/s(per CPU second)  (1e6 packets)\n");
   for (int th = 1; th <= 2; th++) {
@@ -288,7 +279,7 @@ int main(int argc, char **argv) {
       w[k] = 1.0 / (w1 - w0);
       c[k] = 1.0 / (c1 - c0);
     }
-    printf("%7d  %16.2f  %26.2f\n", th, median(w, reps), median(c, reps));
+    printf("%7d  %16.2f  %26.2f\n", th, bench_median(w, reps), bench_median(c, reps));
   }
   if (slab_only)
     return 0;
@@ -312,7 +303,7 @@ int main(int argc, char **argv) {
       tapp[q] = now(CLOCK_MONOTONIC) - a0;
     }
     printf("method kernel: build (1e6 packets, 1 thread) %.2f s, apply per step %.2f ms\n", tk,
-           1e3 * median(tapp, reps));
+           1e3 * bench_median(tapp, reps));
     rad_kernel_free(&k);
   }
   free(dep);

@@ -13,6 +13,7 @@
 #include "harness.h"
 #include "reference.h"
 
+#include "../common/bench_median.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,15 +26,6 @@ static double now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 static const double taus[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0};
@@ -92,7 +84,7 @@ static void error_vs_cost(void) {
         times[q] = (now() - t0) / reps;
       }
       printf("| %s | %.0e | %.2e | %ld | %ld | %ld | %.0f |\n", cases[c].label, rtols[r], err,
-             st.accepted, st.rejected, st.evals, 1e9 * median(times, REPEATS));
+             st.accepted, st.rejected, st.evals, 1e9 * bench_median(times, REPEATS));
     }
   }
   printf("\n");
@@ -151,8 +143,8 @@ static int module_cost(int side, int threads, const char *module, const char *mo
     hx_free(&h);
   }
   free(bed);
-  *per_pair_step = median(per, REPEATS);
-  *propose_share = median(prop, REPEATS);
+  *per_pair_step = bench_median(per, REPEATS);
+  *propose_share = bench_median(prop, REPEATS);
   return rc;
 }
 

@@ -97,6 +97,9 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->pair_seconds);
   free(o->share_cost);
   free(o->finish_seconds);
+  free(o->ghost_rows);
+  free(o->entry_slot);
+  free(o->ghost);
   free(s->acc_prev);
   free(s->acc_now);
   free(s->rate_prev);
@@ -1037,6 +1040,10 @@ typedef struct pair_sink {
   size_t *defer_q;
   double *defer_h;
   size_t n_defer;
+  /* owner mode: the partners of shared entries from their ghosts (NULL: from
+   * the rows), entry_slot[e] the slot of entry e's partner */
+  const double *ghost;
+  const size_t *entry_slot;
 } pair_sink;
 
 /* The new spring of pair q: in place when this thread alone reads it (side
@@ -1169,6 +1176,17 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       continue;
     }
     const double *pi = P + PK * i, *pj = P + PK * j;
+    const double *ghost_i = NULL, *ghost_j = NULL; /* a partner's velocity and spin */
+    if (sink->ghost && side != 3u) {
+      const double *g = sink->ghost + SD_DEM_GHOST_DOUBLES * sink->entry_slot[e];
+      if (side == 1u) {
+        pj = g;
+        ghost_j = g + PK;
+      } else {
+        pi = g;
+        ghost_i = g + PK;
+      }
+    }
     double sep[3], d2 = row_separation(m, pi, pj, sep);
     double dx = sep[0], dy = sep[1], dz = sep[2];
     double ri = pi[3], rj = pj[3], rs = ri + rj;
@@ -1226,8 +1244,14 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       b->hy[k] = a->hy[q];
       b->hz[k] = a->hz[q];
       double ui[6], uj[6];
-      half_step_motion(a, i, rot, ui);
-      half_step_motion(a, j, rot, uj);
+      if (ghost_i)
+        memcpy(ui, ghost_i, sizeof ui);
+      else
+        half_step_motion(a, i, rot, ui);
+      if (ghost_j)
+        memcpy(uj, ghost_j, sizeof uj);
+      else
+        half_step_motion(a, j, rot, uj);
       if (rate & 1u) /* fast in the last step: it moved for h since, not dt */
         for (int c = 0; c < 6; c++) {
           ui[c] *= mr->hist_ratio;
@@ -1464,6 +1488,75 @@ static void add_balance(const double *seconds, size_t nt, double *slowest_sum, d
  * and fresh pages, so 8 steps alone made a split 11 % out of balance). */
 enum { PRIOR_STEPS = 8, RESPLIT_STEPS = 256 };
 
+/* The ghosts of the lists just made (sd_dem_owned): every row that an entry
+ * of a thread that does not own it reads (the partner of a side 1 or side 2
+ * entry) gets a slot, in row order, and each such entry the slot of its
+ * partner. Returns 0 or SLSDEM_ERR_NOMEM. */
+static int ghost_slots(sd_dem_owned *o, const sd_dem_arrays *a, size_t nt) {
+  size_t n = a->n, n_entries = o->start[nt];
+  size_t *slot_of = malloc((n ? n : 1) * sizeof *slot_of);
+  if (!slot_of)
+    return SLSDEM_ERR_NOMEM;
+  for (size_t r = 0; r < n; r++)
+    slot_of[r] = SIZE_MAX;
+  for (size_t e = 0; e < n_entries; e++) {
+    unsigned side = (unsigned)(o->entries[e] & 3u);
+    if (side == 3u)
+      continue;
+    size_t q = (size_t)(o->entries[e] >> 2);
+    slot_of[(size_t)(side == 1u ? a->pairs[q].j : a->pairs[q].i)] = 0;
+  }
+  size_t ng = 0;
+  for (size_t r = 0; r < n; r++)
+    ng += slot_of[r] == 0;
+  if (o->cap_ghosts < ng) {
+    if (room((void **)&o->ghost_rows, ng, sizeof(size_t)) ||
+        room((void **)&o->ghost, ng, SD_DEM_GHOST_DOUBLES * sizeof(double))) {
+      o->cap_ghosts = 0;
+      free(slot_of);
+      return SLSDEM_ERR_NOMEM;
+    }
+    o->cap_ghosts = ng;
+  }
+  ng = 0;
+  for (size_t r = 0; r < n; r++)
+    if (slot_of[r] == 0) {
+      o->ghost_rows[ng] = r;
+      slot_of[r] = ng++;
+    }
+  o->n_ghosts = ng;
+  for (size_t e = 0; e < n_entries; e++) {
+    unsigned side = (unsigned)(o->entries[e] & 3u);
+    size_t q = (size_t)(o->entries[e] >> 2);
+    o->entry_slot[e] =
+        side == 3u ? 0 : slot_of[(size_t)(side == 1u ? a->pairs[q].j : a->pairs[q].i)];
+  }
+  free(slot_of);
+  return 0;
+}
+
+/* Copies the ghosts of rows [r0, r1) (just finished by this thread) from the
+ * packed rows and the velocity and spin fields: what the next step's pair
+ * pass reads of them. */
+static void pack_ghosts(sd_dem_owned *o, const sd_dem_arrays *a, const double *P, size_t r0,
+                        size_t r1, int rot) {
+  const size_t *rows = o->ghost_rows;
+  size_t lo = 0, hi = o->n_ghosts;
+  while (lo < hi) { /* the first slot at or after row r0 */
+    size_t mid = lo + (hi - lo) / 2;
+    if (rows[mid] < r0)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  for (size_t g = lo; g < o->n_ghosts && rows[g] < r1; g++) {
+    size_t r = rows[g];
+    double *out = o->ghost + SD_DEM_GHOST_DOUBLES * g;
+    memcpy(out, P + PK * r, PK * sizeof *out);
+    half_step_motion(a, r, rot, out + PK);
+  }
+}
+
 /* The threads' own rows and pairs for this pair list (sd_dem_owned), made
  * when the list, the rows or the thread count changed, and again after
  * PRIOR_STEPS (a guessed split) or RESPLIT_STEPS steps: the rows split into
@@ -1552,6 +1645,8 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   int rc = 0;
   if (o->cap_entries < o->start[nt]) {
     rc = room((void **)&o->entries, o->start[nt], sizeof(uint64_t));
+    if (!rc)
+      rc = room((void **)&o->entry_slot, o->start[nt], sizeof(size_t));
     o->cap_entries = rc ? 0 : o->start[nt];
   }
   if (!rc && o->cap_defer < o->defer_start[nt]) {
@@ -1580,6 +1675,9 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   for (size_t t = 0; t < nt; t++)
     o->defer_n[t] = 0;
   free(owner);
+  if ((rc = ghost_slots(o, a, nt)) != 0)
+    return rc;
+  o->made++;
   o->version = a->pairs_version;
   o->n = n;
   o->np = np;
@@ -1812,6 +1910,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
    * unless the last step prepared them */
   double wall_e = 0.0;
   const int reuse = a->continues && s->prepared && s->prepared_n == n;
+  /* the ghosts the last step packed, if it was this kind of step */
+  const uint64_t ghosts_for = s->owned.ghost_made;
+  s->owned.ghost_made = 0;
   if (reuse) {
     st = s->pre; /* its walls were noted with the next_horizon of the last step */
     st.horizon = horizon;
@@ -1886,7 +1987,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       local.horizon = horizon;
       if (blocked) {
         contact_block b;
-        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0};
+        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL};
         /* each pair has its own slot: who computes it does not change the bits */
         for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
@@ -1929,7 +2030,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         pair_e += pe[q];
   } else if (blocked) {
     contact_block b;
-    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
+    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
     hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, NULL);
     pair_e = sink.energy;
   } else {
@@ -1968,6 +2069,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   if (owner_mode) {
     sd_dem_owned *o = &s->owned;
     const int hist_on = a->hx != NULL;
+    /* ghosts packed by the last step for these very lists, over rows it
+     * left as they are */
+    const int ghosts_fresh = reuse && ghosts_for != 0 && ghosts_for == o->made;
 #pragma omp parallel num_threads(nthreads)
     {
       step_stats local;
@@ -1976,9 +2080,15 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       contact_block b;
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
         double t0 = wall_seconds();
-        pair_sink sink = {
-            F, NULL, NULL, 0.0, o->defer_q + o->defer_start[t], o->defer_h + 3 * o->defer_start[t],
-            0};
+        pair_sink sink = {F,
+                          NULL,
+                          NULL,
+                          0.0,
+                          o->defer_q + o->defer_start[t],
+                          o->defer_h + 3 * o->defer_start[t],
+                          0,
+                          ghosts_fresh ? o->ghost : NULL,
+                          o->entry_slot};
         double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           step_cost[c] = 0.0;
@@ -2024,9 +2134,15 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
           s->row_work[c] = wall_seconds() - t0; /* the next step's shares */
           share += s->row_work[c];
         }
+        /* the rows just finished are in this core's cache: their ghosts for
+         * the next step's pairs */
+        if (row_bounds[t] < row_bounds[t + 1])
+          pack_ghosts(o, a, P, row_bounds[t] * ROW_CHUNK, chunk_end(row_bounds[t + 1] - 1, n), rot);
         o->finish_seconds[t] = share;
       }
     }
+    o->ghost_made = o->made;
+    o->ghost_steps += (uint64_t)ghosts_fresh;
     /* the wait at the region's end, for the balance metric */
     add_balance(o->finish_seconds, (size_t)nthreads, &o->finish_seconds_slowest,
                 &o->finish_seconds_mean);
@@ -2150,6 +2266,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
   if (m->threads > 1 || m->law != SD_DEM_HERTZ || m->rolling || r->substeps < 2)
     return SLSDEM_ERR_INVALID;
   const int R = r->substeps;
+  s->owned.ghost_made = 0; /* this step moves rows without packing their ghosts */
   const double h = dt / (double)R;
   int rc;
   if ((rc = grow(&s->vp, &s->cap_particles, n, PK)) != 0 ||
@@ -2241,7 +2358,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
    * rate accumulators; the fast ones listed for the sub-steps */
   const contact_block_fn block_fn = contact_block_select();
   contact_block b;
-  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
+  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
   hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, &mr);
   const double pair_e = sink.energy;
 
@@ -2296,7 +2413,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     }
     /* the fast pairs in blocks, as the step's pair loop, marking only */
     long long counted = fast.contacts; /* a contact counts once per step, at its start */
-    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0};
+    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
     (void)hertz_pairs(m, a, P, fq, 0, nq, h, rot, block_fn, &b, &fsink, &fast, NULL, &inner);
     fast.contacts = counted;
     for (size_t k = 0; k < n_fine; k++) {

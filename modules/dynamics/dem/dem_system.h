@@ -129,8 +129,25 @@ typedef struct sd_dem_owned {
   /* the same for the pass after the pairs (its own ranges, row_bounds) */
   double *finish_seconds; /* threads: the last step's time of each range (s) */
   double finish_seconds_slowest, finish_seconds_mean;
-  size_t cap_entries, cap_defer, cap_threads, cap_blocks;
+  /* Ghosts: the rows a thread reads as partners but does not own, copied by
+   * the thread that finished them at the end of its finishing pass. The
+   * reader then takes them from one buffer in slot order, instead of missing
+   * on lines last written on the other core, which took 100-470 ns each to
+   * cross on a cloud machine (docs/performance-dynamics.md). Used only by a
+   * step that continues the last one's rows with the same lists; the copies
+   * are exact, so the results are the same bits. */
+  size_t n_ghosts;
+  size_t *ghost_rows;   /* the row of each slot, in row order */
+  size_t *entry_slot;   /* per entry: its partner's slot (sides 1 and 2; unused for 3) */
+  double *ghost;        /* SD_DEM_GHOST_DOUBLES per slot: the packed row, velocity, spin */
+  uint64_t made;        /* lists made so far (a new split of one pair list counts) */
+  uint64_t ghost_made;  /* the lists the last step packed ghosts for (0: none) */
+  uint64_t ghost_steps; /* steps whose pair pass took the shared partners from ghosts */
+  size_t cap_entries, cap_defer, cap_threads, cap_blocks, cap_ghosts;
 } sd_dem_owned;
+
+/* doubles per ghost: the packed row, then velocity and spin (3 + 3), padding */
+#define SD_DEM_GHOST_DOUBLES (SD_DEM_ROW_DOUBLES + 8)
 
 /* Closing pairs and walls by speed, for the proposal: bin k < last holds
  * closing speeds below 2^(k - 15) m/s (and, but for bin 0, at least half

@@ -18,6 +18,8 @@
 /* The split of the owned rows at the end of a run (threads owning rows). */
 typedef struct split_seen {
   int owned, from_prior;
+  size_t ghosts;                  /* rows one thread reads of the other's */
+  unsigned long long ghost_steps; /* steps that read them from their packed copies */
   double share_cost[2], block_cost_max, balance_seconds, finish_balance_seconds;
 } split_seen;
 
@@ -67,6 +69,8 @@ static void run(int threads, int continuous, int law, int slots, size_t *n_out, 
   split->owned = o->version != 0 && o->threads == 2;
   if (split->owned) {
     split->from_prior = o->from_prior;
+    split->ghosts = o->n_ghosts;
+    split->ghost_steps = (unsigned long long)o->ghost_steps;
     split->share_cost[0] = o->share_cost[0];
     split->share_cost[1] = o->share_cost[1];
     split->block_cost_max = o->block_cost_max;
@@ -89,14 +93,25 @@ static int count_differences(const double *a, const double *b, size_t n) {
 
 int main(void) {
   for (int law = 0; law < 2; law++) {
-    size_t n1, n2, n3, n4;
-    double *s1, *s2, *s3, *s4;
-    sd_dem_report r1, r2, r3, r4;
-    split_seen p1, p2, p3, p4;
+    size_t n1, n2, n3, n4, n5;
+    double *s1, *s2, *s3, *s4, *s5;
+    sd_dem_report r1, r2, r3, r4, r5;
+    split_seen p1, p2, p3, p4, p5;
     run(1, 0, law, 0, &n1, &s1, &r1, &p1);
     run(2, 0, law, 0, &n2, &s2, &r2, &p2);
     run(1, 1, law, 0, &n3, &s3, &r3, &p3);
     run(2, 0, law, 1, &n4, &s4, &r4, &p4);
+    run(2, 1, law, 0, &n5, &s5, &r5, &p5);
+    /* two threads that reuse the rows take the partners they share from the
+     * ghosts their owner packed (sd_dem_owned), in all but the steps after a
+     * new split or list; rows prepared anew never do */
+    CHECK(p5.owned == (law == SD_DEM_HERTZ));
+    if (p5.owned) {
+      printf("law %d: %zu ghost rows, read from their copies in %llu of 300 steps\n", law,
+             p5.ghosts, p5.ghost_steps);
+      CHECK(p5.ghosts > 0 && p5.ghost_steps > 150);
+      CHECK(p2.ghost_steps == 0);
+    }
     /* the owned rows (Hertz, with a pairs_version): the ranges split from the
      * pair times measured since the last split, not from the first guess
      * (pair counts), and apart by at most one block's cost (the split is
@@ -115,17 +130,20 @@ int main(void) {
       CHECK(p2.balance_seconds >= 1.0 && isfinite(p2.balance_seconds));
       CHECK(p2.finish_balance_seconds >= 1.0 && isfinite(p2.finish_balance_seconds));
     }
-    CHECK(n1 == n2 && n1 == n3 && n1 == n4);
+    CHECK(n1 == n2 && n1 == n3 && n1 == n4 && n1 == n5);
     int d12 = count_differences(s1, s2, 12 * n1), d13 = count_differences(s1, s3, 12 * n1),
-        d14 = count_differences(s1, s4, 12 * n1);
+        d14 = count_differences(s1, s4, 12 * n1), d15 = count_differences(s1, s5, 12 * n1);
     printf("law %d: %d of %zu state values differ between 1 and 2 threads, %d between prepared "
-           "and reused rows, %d between 1 thread and 2 with per-pair slots\n",
-           law, d12, 12 * n1, d13, d14);
+           "and reused rows, %d between 1 thread and 2 with per-pair slots, %d between 1 thread "
+           "and 2 reusing the rows (ghosts)\n",
+           law, d12, 12 * n1, d13, d14, d15);
     CHECK(d12 == 0);
     CHECK(d13 == 0);
     CHECK(d14 == 0);
+    CHECK(d15 == 0);
     /* a pair two threads share counts once */
-    CHECK(r1.contacts > 0 && r1.contacts == r2.contacts && r1.contacts == r4.contacts);
+    CHECK(r1.contacts > 0 && r1.contacts == r2.contacts && r1.contacts == r4.contacts &&
+          r1.contacts == r5.contacts);
     /* the report's sums too: the finishing pass adds its chunks of rows in
      * chunk order, whatever the thread count */
     const double q1[] = {r1.kinetic,       r1.force_ratio,     r1.max_speed,
@@ -136,8 +154,10 @@ int main(void) {
                          r3.contact_speed, r3.max_overlap_rel, r3.approach_time};
     const double q4[] = {r4.kinetic,       r4.force_ratio,     r4.max_speed,
                          r4.contact_speed, r4.max_overlap_rel, r4.approach_time};
+    const double q5[] = {r5.kinetic,       r5.force_ratio,     r5.max_speed,
+                         r5.contact_speed, r5.max_overlap_rel, r5.approach_time};
     int e12 = count_differences(q1, q2, 6), e13 = count_differences(q1, q3, 6),
-        e14 = count_differences(q1, q4, 6);
+        e14 = count_differences(q1, q4, 6), e15 = count_differences(q1, q5, 6);
     printf("law %d: kinetic energy %.17g J, force ratio %.17g; %d of 6 report values differ "
            "between 1 and 2 threads, %d between prepared and reused rows\n",
            law, r1.kinetic, r1.force_ratio, e12, e13);
@@ -145,6 +165,8 @@ int main(void) {
     CHECK(e12 == 0);
     CHECK(e13 == 0);
     CHECK(e14 == 0);
+    CHECK(e15 == 0);
+    free(s5);
     free(s1);
     free(s2);
     free(s3);
