@@ -34,7 +34,7 @@ mkdir -p "$work"
 trap 'rm -rf "$work"' EXIT
 metric() { awk -F'\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
 cpu() { awk '/ s cpu$/ { print $(NF - 1) }' "$1"; }
-median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]) }'; }
+. "$here/median.sh"
 t0=$(/usr/bin/python3 -c 'import sys, h5py
 print(repr(float(h5py.File(sys.argv[1], "r").attrs["time"])))' "$ck")
 grains=$(/usr/bin/python3 -c 'import sys, h5py

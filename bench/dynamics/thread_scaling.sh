@@ -26,7 +26,7 @@ pipe=$here/../../pipelines/bed_pa12.yaml
 work=${TMPDIR:-/tmp}/slsdem_threads_$$
 mkdir -p "$work"
 trap 'rm -rf "$work"' EXIT
-median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : 0.5 * (v[NR / 2] + v[NR / 2 + 1]) }'; }
+. "$here/median.sh"
 # wall seconds of one run: $1 the taskset prefix (or empty), $2 threads
 window() {
   t0=$(date +%s.%N)
