@@ -3,6 +3,7 @@
 
 #include "atomic_file.h"
 #include "h5util.h"
+#include "twin_file_driver.h"
 #include <slsdem/errors.h>
 
 #include <errno.h>
@@ -413,7 +414,25 @@ int sd_output_open(sd_output **out, const char *path, const sd_output_meta *meta
     return SLSDEM_ERR_IO;
   }
   hid_t fapl = no_eviction_fapl();
-  o->file = H5Fcreate(o->partial, H5F_ACC_TRUNC, H5P_DEFAULT, fapl >= 0 ? fapl : H5P_DEFAULT);
+  if (fapl < 0)
+    fapl = H5Pcreate(H5P_FILE_ACCESS);
+  /* The twin file driver commits each flush atomically, by exchanging two
+   * names or by a hard link; where the file system allows neither, the file
+   * is written in place and a kill during a flush can leave it unreadable. */
+  char why[600];
+  sd_twin_mode mode = sd_twin_choose_mode(o->partial, why, sizeof why);
+  if (mode == SD_TWIN_IN_PLACE)
+    fprintf(stderr,
+            "slsdem: output: warning: %s: %s; the file is written in place, and a run killed "
+            "while it flushes a frame can leave it unreadable\n",
+            o->partial, why);
+  if (fapl < 0 || sd_twin_set_driver(fapl, mode) < 0) {
+    sd_h5_error(diag, o->partial, NULL, "cannot set up the driver of the output file");
+    sd_h5_close(&fapl);
+    output_free(o);
+    return SLSDEM_ERR_IO;
+  }
+  o->file = H5Fcreate(o->partial, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   if (o->file < 0) {
     /* Report before any other HDF5 call: each one clears the error stack. */
     sd_h5_error(diag, o->partial, "check that the output directory exists and is writable",

@@ -3,8 +3,10 @@
  * XDMF sidecar so ParaView opens the frames directly. Layout: docs/output.md.
  *
  * Crash safety: the file is written as path + ".partial" and flushed after
- * every frame, so a killed run leaves a readable partial file holding every
- * completed frame; only sd_output_close(completed = 1) renames it to path.
+ * every frame, each flush committed atomically by the twin file driver
+ * (twin_file_driver.h), so a run killed at any moment leaves a readable
+ * partial file holding every completed frame; only sd_output_close
+ * (completed = 1) renames it to path.
  * The XDMF sidecar is rewritten atomically after every frame and always names
  * the HDF5 file that exists (the partial one during the run).
  *

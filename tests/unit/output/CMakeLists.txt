@@ -1,5 +1,6 @@
 slsdem_add_test(unit_output SOURCES test_output.c LABELS unit TIMEOUT 120)
 slsdem_add_test(unit_output_crash SOURCES test_output_crash.c LABELS unit TIMEOUT 120)
+slsdem_add_test(unit_output_kill_points SOURCES test_output_kill_points.c LABELS unit TIMEOUT 300)
 
 # The XDMF sidecar must be well-formed XML of the expected shape (checked with
 # Python's XML parser, h5py when present, and xmllint when present). Skipped

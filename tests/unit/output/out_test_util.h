@@ -3,6 +3,7 @@
 #ifndef OUT_TEST_UTIL_H
 #define OUT_TEST_UTIL_H
 
+#include "output.h"
 #include "particles.h"
 #include <hdf5.h>
 #include <stdint.h>
@@ -56,6 +57,52 @@ static inline void tu_fill_field(sd_field *f, size_t n, uint64_t seed, size_t k)
 /* 1 when component c of f holds exactly the bytes at want (n rows). */
 static inline int tu_same(const sd_field *f, int c, const void *want, size_t n) {
   return n == 0 || memcmp(f->data[c], want, n * sd_field_type_size(f->type)) == 0;
+}
+
+/* The crash tests' frames: particles with a temperature field, n rows, every
+ * field filled from seed. 0, or -1 when the set cannot be built. */
+static inline int tu_hot_particles(sd_particles *p, size_t n, uint64_t seed) {
+  char why[256];
+  if (sd_particles_init(p) != 0)
+    return -1;
+  if (!sd_field_set_register(&p->set, "temperature", SLSDEM_FIELD_REAL, 1, "K", SLSDEM_FIELD_OUTPUT,
+                             443.0, "core", why, sizeof why) ||
+      sd_particles_append(p, n, NULL) != 0) {
+    sd_particles_free(p);
+    return -1;
+  }
+  for (size_t k = 0; k < p->set.n_fields; k++)
+    tu_fill_field(&p->set.fields[k], n, seed, k);
+  return 0;
+}
+
+/* 1 when /frames/%06d (frame k) of the open file f holds id, position,
+ * radius and temperature exactly as tu_hot_particles(n rows, seed k) makes
+ * them; 0 when a dataset is missing, unreadable or different. */
+static inline int tu_hot_frame_matches(hid_t f, int k, size_t n) {
+  sd_particles p;
+  if (tu_hot_particles(&p, n, (uint64_t)k) != 0)
+    return 0;
+  static const char *names[] = {"id", "position", "radius", "temperature"};
+  int ok = 1;
+  void *buf = malloc(n * 8 + 8);
+  for (int a = 0; ok && a < 4; a++) {
+    const sd_field *fl = sd_particles_field(&p, names[a]);
+    for (int c = 0; ok && c < fl->components; c++) {
+      char comp[64], ds_path[128];
+      sd_output_component_name(comp, sizeof comp, names[a], fl->components, c);
+      snprintf(ds_path, sizeof ds_path, "/frames/%06d/%s", k, comp);
+      hid_t ds = H5Dopen2(f, ds_path, H5P_DEFAULT);
+      hid_t mt = fl->type == SLSDEM_FIELD_REAL ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
+      ok = buf && ds >= 0 && H5Dread(ds, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0 &&
+           tu_same(fl, c, buf, n);
+      if (ds >= 0)
+        H5Dclose(ds);
+    }
+  }
+  free(buf);
+  sd_particles_free(&p);
+  return ok;
 }
 
 static inline int tu_exists(const char *path) {

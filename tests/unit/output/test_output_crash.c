@@ -12,16 +12,6 @@
 
 #define N_ROWS 2000
 
-static void make_particles(sd_particles *p, size_t n, uint64_t seed) {
-  char why[256];
-  CHECK(sd_particles_init(p) == 0);
-  CHECK(sd_field_set_register(&p->set, "temperature", SLSDEM_FIELD_REAL, 1, "K",
-                              SLSDEM_FIELD_OUTPUT, 443.0, "core", why, sizeof why) != NULL);
-  CHECK(sd_particles_append(p, n, NULL) == 0);
-  for (size_t k = 0; k < p->set.n_fields; k++)
-    tu_fill_field(&p->set.fields[k], n, seed, k);
-}
-
 enum death { DIE_ABORT, DIE_EXIT, DIE_KILLED_BY_PARENT };
 
 /* The child: writes frames (frame k from seed k) and reports each finished one on fd. */
@@ -33,7 +23,8 @@ static void child(const char *path, enum death how, int fd) {
     _exit(10);
   for (int k = 0;; k++) {
     sd_particles p;
-    make_particles(&p, N_ROWS, (uint64_t)k);
+    if (tu_hot_particles(&p, N_ROWS, (uint64_t)k) != 0)
+      _exit(15);
     if (sd_output_frame(o, k * 0.5, k, &p.set, fields, 1, &diag) != 0)
       _exit(11);
     sd_output_series(o, "frame.index", "1", k * 0.5, k);
@@ -61,30 +52,8 @@ static void check_partial(const char *partial, int n_done) {
   CHECK(f >= 0);
   if (f < 0)
     return;
-  for (int k = 0; k < n_done; k++) {
-    sd_particles p;
-    make_particles(&p, N_ROWS, (uint64_t)k);
-    const char *names[] = {"id", "position", "radius", "temperature"};
-    for (int a = 0; a < 4; a++) {
-      const sd_field *fl = sd_particles_field(&p, names[a]);
-      for (int c = 0; c < fl->components; c++) {
-        char comp[64], ds_path[128];
-        sd_output_component_name(comp, sizeof comp, names[a], fl->components, c);
-        snprintf(ds_path, sizeof ds_path, "/frames/%06d/%s", k, comp);
-        hid_t ds = H5Dopen2(f, ds_path, H5P_DEFAULT);
-        CHECK(ds >= 0);
-        if (ds < 0)
-          continue;
-        void *buf = malloc(N_ROWS * 8);
-        hid_t mt = fl->type == SLSDEM_FIELD_REAL ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
-        CHECK(H5Dread(ds, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0);
-        CHECK(tu_same(fl, c, buf, N_ROWS));
-        free(buf);
-        H5Dclose(ds);
-      }
-    }
-    sd_particles_free(&p);
-  }
+  for (int k = 0; k < n_done; k++)
+    CHECK(tu_hot_frame_matches(f, k, N_ROWS));
   /* The series rows of the finished frames were flushed with them. */
   hid_t ds = H5Dopen2(f, "/series/frame.index/value", H5P_DEFAULT);
   CHECK(ds >= 0);

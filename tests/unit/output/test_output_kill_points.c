@@ -1,0 +1,242 @@
+/* Crash safety of the output file at every kill point of a frame: a writer
+ * that has finished five frames is killed (SIGKILL) before each file event
+ * of the sixth frame in turn (each write, truncation, link, rename and copy
+ * of the twin file driver), and again halfway through each write (a torn
+ * write). After each death the .partial file must open with HDF5's default
+ * driver and hold five or six complete frames, bit for bit, with a /frames
+ * count that matches its groups.
+ *
+ * Both ways the driver commits (exchanging two names, or a hard link renamed
+ * over the name) are swept. The same sweep with the driver forced to write
+ * the file in place (what HDF5's sec2 driver does) must find kill points
+ * that leave the file unreadable or inconsistent: this shows the sweep can
+ * see the failure the twins prevent. Finally, a completed and an aborted run leave exactly
+ * the files they promise (no twin left behind). */
+#include "out_test_util.h"
+#include "output.h"
+#include "sd_test.h"
+#include "twin_file_driver.h"
+
+#include <dirent.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#define N_ROWS 600
+#define N_BEFORE 5 /* frames finished before the armed frame */
+
+/* The child: frames 0 .. N_BEFORE from seeds 0 .. N_BEFORE, the last one
+ * armed to die at event arm_at. If it lives, it sends the number of events
+ * that frame took and exits without closing the file. */
+static void child(const char *path, long arm_at, int torn, sd_twin_mode mode, int fd) {
+  static const char *fields[] = {"temperature"};
+  sd_twin_force_mode(mode);
+  sd_diag diag = {0};
+  sd_output *o = NULL;
+  if (sd_output_open(&o, path, NULL, 0, &diag) != 0)
+    _exit(10);
+  for (int k = 0; k <= N_BEFORE; k++) {
+    sd_particles p;
+    if (tu_hot_particles(&p, N_ROWS, (uint64_t)k) != 0)
+      _exit(13);
+    sd_output_series(o, "frame.index", "1", k * 0.5, k);
+    if (k == N_BEFORE)
+      sd_twin_fault_arm(arm_at, torn);
+    if (sd_output_frame(o, k * 0.5, k, &p.set, fields, 1, &diag) != 0)
+      _exit(11);
+    sd_particles_free(&p);
+  }
+  long events = sd_twin_fault_arm(-1, 0);
+  if (write(fd, &events, sizeof events) != (ssize_t)sizeof events)
+    _exit(12);
+  _exit(0);
+}
+
+/* Number of complete frames in the file (each compared bit for bit with
+ * what the child wrote), or -1 when the file does not open, a frame is
+ * damaged, or /frames@count disagrees with the groups. Quiet: failures are
+ * expected in single mode. */
+static int complete_frames(const char *partial) {
+  hid_t f = H5Fopen(partial, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0)
+    return -1;
+  int ok = 1;
+  int64_t count = -1;
+  hid_t frames = H5Gopen2(f, "/frames", H5P_DEFAULT);
+  H5G_info_t gi;
+  if (frames < 0 || H5Gget_info(frames, &gi) < 0)
+    ok = 0;
+  else {
+    hid_t a = H5Aopen(frames, "count", H5P_DEFAULT);
+    if (a < 0 || H5Aread(a, H5T_NATIVE_INT64, &count) < 0 || count != (int64_t)gi.nlinks)
+      ok = 0;
+    if (a >= 0)
+      H5Aclose(a);
+  }
+  if (frames >= 0)
+    H5Gclose(frames);
+  for (int k = 0; ok && k < count; k++)
+    ok = tu_hot_frame_matches(f, k, N_ROWS);
+  /* The series rows given before each finished frame were flushed with it. */
+  hid_t ds = ok ? H5Dopen2(f, "/series/frame.index/value", H5P_DEFAULT) : H5I_INVALID_HID;
+  if (ok) {
+    double v[N_BEFORE + 2];
+    hid_t sp = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
+    hssize_t n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    ok = n == count && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0;
+    for (hssize_t k = 0; ok && k < n; k++)
+      ok = v[k] == (double)k;
+    if (sp >= 0)
+      H5Sclose(sp);
+  }
+  if (ds >= 0)
+    H5Dclose(ds);
+  H5Fclose(f);
+  H5Eclear2(H5E_DEFAULT);
+  return ok ? (int)count : -1;
+}
+
+typedef struct sweep {
+  int points;     /* kill points tried */
+  int unreadable; /* of them, files that failed complete_frames */
+  int with_sixth; /* files that hold the armed frame too */
+  long events;    /* file events of the armed frame */
+} sweep;
+
+static sweep run_sweep(sd_twin_mode mode, int torn) {
+  sweep s = {0, 0, 0, -1};
+  char *dir = tu_scratch_dir("output_kill");
+  char *path = tu_path(dir, "run.h5"), *partial = tu_path(dir, "run.h5.partial");
+  for (long n = 0;; n++) {
+    int fds[2];
+    CHECK(pipe(fds) == 0);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+      close(fds[0]);
+      child(path, n, torn, mode, fds[1]);
+    }
+    close(fds[1]);
+    long events = -1;
+    ssize_t got = read(fds[0], &events, sizeof events);
+    close(fds[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) { /* lived: n is past the frame's last event */
+      CHECK(WEXITSTATUS(status) == 0 && got == (ssize_t)sizeof events);
+      CHECK(events == n); /* every event before n was a kill point */
+      s.events = events;
+      break;
+    }
+    CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    s.points++;
+    int frames = complete_frames(partial);
+    if (frames < 0)
+      s.unreadable++;
+    else {
+      CHECK(frames == N_BEFORE || frames == N_BEFORE + 1);
+      s.with_sixth += frames == N_BEFORE + 1;
+    }
+    if (mode != SD_TWIN_IN_PLACE && frames < 0)
+      fprintf(stderr, "mode %d, %s kill at event %ld: the partial file is damaged\n", (int)mode,
+              torn ? "torn" : "clean", n);
+    if (n > 100000) {
+      CHECK(!"the armed frame never ended");
+      break;
+    }
+  }
+  free(path);
+  free(partial);
+  tu_remove_dir(dir);
+  free(dir);
+  return s;
+}
+
+/* Names in dir, sorted, joined by spaces. */
+static void list_dir(const char *dir, char *out, size_t len) {
+  struct dirent **e;
+  int n = scandir(dir, &e, NULL, alphasort);
+  out[0] = '\0';
+  for (int k = 0; k < n; k++) {
+    if (e[k]->d_name[0] != '.') {
+      strncat(out, e[k]->d_name, len - strlen(out) - 2);
+      strncat(out, " ", len - strlen(out) - 1);
+    }
+    free(e[k]);
+  }
+  free(e);
+}
+
+static void check_leftovers(void) {
+  static const char *fields[] = {"temperature"};
+  char *dir = tu_scratch_dir("output_leftovers");
+  char *path = tu_path(dir, "run.h5"), *partial = tu_path(dir, "run.h5.partial"), names[512];
+  for (int completed = 1; completed >= -1; completed--) {
+    sd_diag diag = {0};
+    sd_output *o = NULL;
+    CHECK(sd_output_open(&o, path, NULL, 1, &diag) == 0);
+    for (int k = 0; k < 3; k++) {
+      sd_particles p;
+      CHECK(tu_hot_particles(&p, N_ROWS, (uint64_t)k) == 0);
+      sd_output_series(o, "frame.index", "1", k * 0.5, k);
+      CHECK(sd_output_frame(o, k * 0.5, k, &p.set, fields, 1, &diag) == 0);
+      sd_particles_free(&p);
+    }
+    list_dir(dir, names, sizeof names);
+    /* The mode this directory allows (exchange on Linux's local file systems). */
+    char why[300];
+    sd_twin_mode mode = sd_twin_choose_mode(path, why, sizeof why);
+    CHECK(strcmp(names, mode == SD_TWIN_EXCHANGE ? "run.h5.partial run.h5.partial.twin run.xdmf2 "
+                        : mode == SD_TWIN_LINK
+                            ? "run.h5.partial run.h5.partial.twin0 run.h5.partial.twin1 run.xdmf2 "
+                            : "run.h5.partial run.xdmf2 ") == 0);
+    if (completed >= 0)
+      CHECK(sd_output_close(o, completed, &diag) == 0);
+    else
+      sd_output_abort(o);
+    if (completed == 0)
+      CHECK(complete_frames(partial) == 3);
+    list_dir(dir, names, sizeof names);
+    printf("after %s: %s\n",
+           completed == 1   ? "a completed close"
+           : completed == 0 ? "an early close"
+                            : "an abort",
+           names);
+    CHECK(strcmp(names, completed == 1   ? "run.h5 run.xdmf2 "
+                        : completed == 0 ? "run.h5.partial run.xdmf2 "
+                                         : "") == 0);
+    if (completed == 1)
+      CHECK(complete_frames(path) == 3);
+    sd_diag_free(&diag);
+  }
+  free(path);
+  free(partial);
+  tu_remove_dir(dir);
+  free(dir);
+}
+
+int main(void) {
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  static const char *mode_names[3] = {"in place", "exchange", "link"};
+  sweep sw[3][2];
+  for (int mode = 0; mode < 3; mode++)
+    for (int torn = 0; torn < 2; torn++)
+      sw[mode][torn] = run_sweep((sd_twin_mode)mode, torn);
+  for (int mode = 0; mode < 3; mode++)
+    for (int torn = 0; torn < 2; torn++) {
+      const sweep *w = &sw[mode][torn];
+      printf("%-8s %s kills: %3d kill points (%ld events), %d damaged files, %d with the sixth "
+             "frame\n",
+             mode_names[mode], torn ? "torn " : "clean", w->points, w->events, w->unreadable,
+             w->with_sixth);
+      if (mode == SD_TWIN_IN_PLACE)
+        continue;
+      CHECK(w->points > 0 && w->unreadable == 0);
+      /* The armed frame is either wholly there or wholly absent, and both happen. */
+      CHECK(w->with_sixth > 0 && w->with_sixth < w->points);
+    }
+  /* The negative control: in place, some kill point damages the file. */
+  CHECK(sw[0][0].unreadable + sw[0][1].unreadable > 0);
+  sd_twin_force_mode(-1);
+  check_leftovers();
+  return sd_test_finish("unit_output_kill_points");
+}
