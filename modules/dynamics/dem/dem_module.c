@@ -85,6 +85,9 @@ static const slsdem_param_spec dem_params[] = {
     {"law", SLSDEM_PARAM_CHOICE, "hertz", 0, 0, 0, "hertz|linear", NULL,
      "normal contact: Hertz with Tsuji damping set from the restitution, or linear "
      "spring-dashpot"},
+    {"simd", SLSDEM_PARAM_CHOICE, "auto", 0, 0, 0, "auto|avx512|avx2|baseline", NULL,
+     "vector instructions of the contact kernel: auto takes the widest this CPU has; the others "
+     "force one (for benchmarks and tests). Every choice gives the same bits"},
     {"clamp_tensile", SLSDEM_PARAM_BOOL, "true", 0, 0, 0, NULL, NULL,
      "set a tensile (attractive) normal force to zero: no cohesion"},
     {"tangential", SLSDEM_PARAM_BOOL, "true", 0, 0, 0, NULL, NULL,
@@ -237,6 +240,21 @@ static int dem_create(const slsdem_host *host, void **self) {
   sd_dem_model *md = &m->model;
   md->law = strcmp(host->param_string(ctx, "law"), "linear") == 0 ? SD_DEM_LINEAR : SD_DEM_HERTZ;
   md->clamp = host->param_bool(ctx, "clamp_tensile");
+  {
+    const char *simd = host->param_string(ctx, "simd");
+    md->simd = strcmp(simd, "avx512") == 0     ? SD_DEM_SIMD_AVX512
+               : strcmp(simd, "avx2") == 0     ? SD_DEM_SIMD_AVX2
+               : strcmp(simd, "baseline") == 0 ? SD_DEM_SIMD_BASELINE
+                                               : SD_DEM_SIMD_AUTO;
+    if (!sd_dem_simd_supported(md->simd)) {
+      char detail[160];
+      snprintf(detail, sizeof detail, "simd: %s asks for instructions this CPU or build lacks",
+               simd);
+      host->report(ctx, SLSDEM_ERR_INVALID, "the contact kernel cannot use these instructions",
+                   detail, "set simd: auto (the widest this CPU has) or simd: baseline");
+      return SLSDEM_ERR_INVALID;
+    }
+  }
   md->tangential = host->param_bool(ctx, "tangential");
   md->rolling = host->param_bool(ctx, "rolling");
   md->linear_k = host->param_real(ctx, "linear_stiffness");

@@ -952,31 +952,77 @@ contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, d
 #pragma clang diagnostic pop
 #endif
 
-static void contact_block_default(contact_block *b, int clamp, int rot, int hist_on,
-                                  double dt_hist) {
-  contact_block_body(b, clamp, rot, hist_on, dt_hist);
+/* The loop selects between values it computes on both arms. Under gcc's
+ * default -ftrapping-math the arm not taken may not be computed (it could
+ * raise a floating-point exception), so gcc keeps the branch and vectorises
+ * the loop only with AVX-512's masks. no-trapping-math changes no value: it
+ * lets the compiler evaluate both arms. (clang's default already does.) */
+#if defined(__GNUC__) && !defined(__clang__)
+#define SD_DEM_NO_TRAPPING_MATH __attribute__((optimize("no-trapping-math")))
+#else
+#define SD_DEM_NO_TRAPPING_MATH
+#endif
+
+/* One body per combination of the flags that select code in the loop, so
+ * that the loop has no control flow left: with it, gcc vectorised the loop
+ * only with AVX-512, and the baseline and AVX2 paths ran one contact at a
+ * time. clamp is a select and stays a flag. */
+#define CONTACT_BLOCK_VARIANTS(b, clamp, rot, hist_on, dt_hist)                                    \
+  do {                                                                                             \
+    if ((rot) && (hist_on))                                                                        \
+      contact_block_body(b, clamp, 1, 1, dt_hist);                                                 \
+    else if (rot)                                                                                  \
+      contact_block_body(b, clamp, 1, 0, dt_hist);                                                 \
+    else if (hist_on)                                                                              \
+      contact_block_body(b, clamp, 0, 1, dt_hist);                                                 \
+    else                                                                                           \
+      contact_block_body(b, clamp, 0, 0, dt_hist);                                                 \
+  } while (0)
+
+SD_DEM_NO_TRAPPING_MATH static void contact_block_default(contact_block *b, int clamp, int rot,
+                                                          int hist_on, double dt_hist) {
+  CONTACT_BLOCK_VARIANTS(b, clamp, rot, hist_on, dt_hist);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SD_DEM_DISPATCH 1
-__attribute__((target("avx2"))) static void contact_block_avx2(contact_block *b, int clamp, int rot,
-                                                               int hist_on, double dt_hist) {
-  contact_block_body(b, clamp, rot, hist_on, dt_hist);
+__attribute__((target("avx2"))) SD_DEM_NO_TRAPPING_MATH static void
+contact_block_avx2(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
+  CONTACT_BLOCK_VARIANTS(b, clamp, rot, hist_on, dt_hist);
 }
 __attribute__((target("avx512f,avx512dq"))) static void
 contact_block_avx512(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
-  contact_block_body(b, clamp, rot, hist_on, dt_hist);
+  CONTACT_BLOCK_VARIANTS(b, clamp, rot, hist_on, dt_hist);
 }
 #endif
 
 typedef void (*contact_block_fn)(contact_block *, int, int, int, double);
 
-static contact_block_fn contact_block_select(void) {
+int sd_dem_simd_supported(int simd) {
+  if (simd == SD_DEM_SIMD_AUTO || simd == SD_DEM_SIMD_BASELINE)
+    return 1;
 #ifdef SD_DEM_DISPATCH
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+  if (simd == SD_DEM_SIMD_AVX2)
+    return __builtin_cpu_supports("avx2") != 0;
+  if (simd == SD_DEM_SIMD_AVX512)
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+#endif
+  return 0;
+}
+
+/* The kernel for the model's choice (the module refuses a choice this CPU
+ * lacks; a caller that did not ask gets the widest). */
+static contact_block_fn contact_block_select(const sd_dem_model *m) {
+  int want = m->simd;
+  if (want == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(want))
+    return contact_block_default;
+#ifdef SD_DEM_DISPATCH
+  if (want == SD_DEM_SIMD_AVX512 ||
+      (want == SD_DEM_SIMD_AUTO && sd_dem_simd_supported(SD_DEM_SIMD_AVX512)))
     return contact_block_avx512;
-  if (__builtin_cpu_supports("avx2"))
+  if (want == SD_DEM_SIMD_AVX2 ||
+      (want == SD_DEM_SIMD_AUTO && sd_dem_simd_supported(SD_DEM_SIMD_AVX2)))
     return contact_block_avx2;
 #endif
   return contact_block_default;
@@ -1975,7 +2021,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
    * rows, visiting their pairs in list order (owner mode, with pass 3), or
    * fill per-pair slots and sum them in the same order) */
   double pair_e = 0.0;
-  const contact_block_fn block_fn = blocked ? contact_block_select() : NULL;
+  const contact_block_fn block_fn = blocked ? contact_block_select(m) : NULL;
   if (owner_mode) {
     /* with pass 3, below */
   } else if (par_pairs) {
@@ -2356,7 +2402,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
 
   /* 2. every listed pair at x_n, into the total force and, by class, into the
    * rate accumulators; the fast ones listed for the sub-steps */
-  const contact_block_fn block_fn = contact_block_select();
+  const contact_block_fn block_fn = contact_block_select(m);
   contact_block b;
   pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
   hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, &mr);

@@ -33,6 +33,12 @@ typedef struct sd_dem_coef {
   double mu, mu_roll;
 } sd_dem_coef;
 
+enum { SD_DEM_SIMD_AUTO = 0, SD_DEM_SIMD_BASELINE, SD_DEM_SIMD_AVX2, SD_DEM_SIMD_AVX512 };
+
+/* 1 when this CPU (and this build) runs the contact kernel with simd
+ * (SD_DEM_SIMD_*); auto and baseline always run. */
+int sd_dem_simd_supported(int simd);
+
 typedef struct sd_dem_model {
   sd_dem_law law;
   int clamp;      /* tensile normal forces set to zero */
@@ -55,6 +61,9 @@ typedef struct sd_dem_model {
    * max((t - dt) / 2, ...) (sd_dem_closing_dt), is above g dt and cannot
    * bind. The largest closing speed still counts every pair. */
   double growth_cap;
+  /* the vector instructions of the contact kernel (SD_DEM_SIMD_*): auto takes
+   * the widest the CPU has; every choice gives the same bits */
+  int simd;
   int32_t n_materials;
   sd_dem_material *mat;   /* n_materials */
   sd_dem_coef *coef;      /* n_materials^2, [a * n + b] */

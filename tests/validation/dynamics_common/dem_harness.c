@@ -87,6 +87,28 @@ size_t world_add(dem_world *w, double x, double y, double z, double r, int32_t m
   return first;
 }
 
+void colliding_bed(dem_world *w, int nx, int nz, double r, sd_dem_law law, int tangential,
+                   uint64_t seed) {
+  const double a = 1.995 * r;
+  double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 8) * a};
+  slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL};
+  world_init(w, lo, hi, b, -9.81, law, tangential, 0, 0);
+  w->mat[0].friction = 0.5;
+  world_prepare(w);
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < nx; j++)
+      for (int i = 0; i < nx; i++)
+        world_add(w, (i + 0.5) * a, (j + 0.5) * a, r * 1.001 + k * a, r, 0);
+  double *v[3] = {world_real(w, "velocity", 0), world_real(w, "velocity", 1),
+                  world_real(w, "velocity", 2)};
+  for (size_t i = 0; i < w->p.set.n; i++) {
+    slsdem_rng rng;
+    slsdem_rng_init(&rng, seed, 0, i);
+    for (int c = 0; c < 3; c++)
+      v[c][i] = 0.05 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
+  }
+}
+
 double *world_real(dem_world *w, const char *name, int c) {
   sd_field *f = sd_particles_field(&w->p, name);
   return f ? (double *)f->data[c] : NULL;

@@ -75,6 +75,14 @@ void cloud_fill(dem_world *w, int nx, int nz, double r, int scene);
 void gas_fill(dem_world *w, double r, int side, double a, int hot_every, double hot, double cold,
               double *vmax_out);
 
+/* A colliding bed (validation_dynamics_threads, _simd): nx x nx x nz grains of radius r on a
+ * simple-cubic lattice of spacing 1.995 r (0.25 % overlaps) resting on the floor of a box
+ * periodic in x and y with a wall in z, 8 spacings higher than the bed, friction 0.5 on
+ * material 0, velocities uniform in +-0.05 m/s per axis from stream (seed, 0). Initialises and
+ * prepares w (gravity -9.81 m/s^2). */
+void colliding_bed(dem_world *w, int nx, int nz, double r, sd_dem_law law, int tangential,
+                   uint64_t seed);
+
 double *world_real(dem_world *w, const char *name, int c);
 /* Kernel views of the current store. */
 void world_arrays(dem_world *w, sd_dem_arrays *a);

@@ -12,7 +12,6 @@
 #include "../dynamics_common/dem_harness.h"
 #include "sd_test.h"
 #include <math.h>
-#include <slsdem/random.h>
 #include <string.h>
 
 /* The split of the owned rows at the end of a run (threads owning rows). */
@@ -25,31 +24,12 @@ typedef struct split_seen {
 
 static void run(int threads, int continuous, int law, int slots, size_t *n_out, double **state,
                 sd_dem_report *last, split_seen *split) {
-  const double r = 25e-6, a = 1.995 * r; /* 0.25 % overlaps on a lattice */
-  const int nx = 24, nz = 16;
-  double lo[3] = {0, 0, 0}, hi[3] = {nx * a, nx * a, (nz + 8) * a};
-  slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL};
   dem_world w;
-  world_init(&w, lo, hi, b, -9.81, (sd_dem_law)law, 1, 0, 0);
-  w.mat[0].friction = 0.5;
-  world_prepare(&w);
+  colliding_bed(&w, 24, 16, 25e-6, (sd_dem_law)law, 1, 7);
   w.model.threads = threads;
   w.continuous = continuous;
   w.no_pairs_version = slots;
-  for (int k = 0; k < nz; k++)
-    for (int j = 0; j < nx; j++)
-      for (int i = 0; i < nx; i++)
-        world_add(&w, (i + 0.5) * a, (j + 0.5) * a, r * 1.001 + k * a, r, 0);
-  /* random velocities: the grains collide, slide and spin */
-  double *v[3] = {world_real(&w, "velocity", 0), world_real(&w, "velocity", 1),
-                  world_real(&w, "velocity", 2)};
   size_t n = w.p.set.n;
-  for (size_t i = 0; i < n; i++) {
-    slsdem_rng rng;
-    slsdem_rng_init(&rng, 7, 0, i);
-    for (int c = 0; c < 3; c++)
-      v[c][i] = 0.05 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
-  }
   sd_dem_arrays arr;
   world_arrays(&w, &arr);
   double dt = sd_dem_stable_dt(&w.model, &arr, 1.0, 0.01, 0.2);
