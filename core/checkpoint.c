@@ -3,6 +3,7 @@
 
 #include "atomic_file.h"
 #include "h5util.h"
+#include "twin_file_driver.h"
 #include <slsdem/errors.h>
 
 #include <inttypes.h>
@@ -67,7 +68,7 @@ static int write_field(hid_t group, const sd_field *f, size_t n) {
   if (sd_h5_attr_string(ds, "unit", f->unit) < 0 ||
       sd_h5_attr_string(ds, "creator", f->creator) < 0)
     goto done;
-  rc = 0;
+  rc = sd_h5_close_written(&ds);
 done:
   sd_h5_close(&ds);
   sd_h5_close(&ms);
@@ -107,7 +108,7 @@ static int write_int64_dataset(hid_t loc, const char *name, const int64_t *v, si
   if (space >= 0)
     ds = H5Dcreate2(loc, name, H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (ds >= 0 && (n == 0 || H5Dwrite(ds, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0))
-    rc = 0;
+    rc = sd_h5_close_written(&ds);
   sd_h5_close(&ds);
   sd_h5_close(&space);
   return rc;
@@ -151,7 +152,7 @@ static int write_blobs(hid_t file, const sd_blob *blobs, size_t n, char *failed,
          H5Dwrite(ds, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, blobs[k].data) >= 0) &&
         sd_h5_attr_string(ds, "owner", blobs[k].owner) == 0 &&
         sd_h5_attr_string(ds, "key", blobs[k].key) == 0)
-      rc = 0;
+      rc = sd_h5_close_written(&ds);
     if (rc)
       snprintf(failed, failed_len, "blob %zu (%s/%s)", k, blobs[k].owner, blobs[k].key);
     sd_h5_close(&ds);
@@ -180,13 +181,22 @@ int sd_checkpoint_write(const char *path, double time, int64_t step, int64_t nex
     sd_diag_error(diag, at, NULL, NULL, "out of memory writing a checkpoint");
     return SLSDEM_ERR_NOMEM;
   }
-  hid_t file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  /* The temporary file is written in place and renamed only when complete;
+   * the twin file driver's in-place mode does what HDF5's default driver
+   * does, and lets the tests fail its writes (sd_twin_fault_arm). */
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  hid_t file = fapl >= 0 && sd_twin_set_driver(fapl, SD_TWIN_IN_PLACE) == 0
+                   ? H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)
+                   : H5I_INVALID_HID;
   if (file < 0) {
+    /* report before any other HDF5 call: each one clears the error stack */
     sd_h5_error(diag, tmp, "check that the checkpoint directory exists and is writable",
                 "cannot create the checkpoint file");
+    sd_h5_close(&fapl);
     free(tmp);
     return SLSDEM_ERR_IO;
   }
+  sd_h5_close(&fapl);
   stage("created");
   char failed[400] = "the header attributes";
   int bad = sd_h5_attr_string(file, "format", CHECKPOINT_FORMAT) ||
@@ -206,6 +216,15 @@ int sd_checkpoint_write(const char *path, double time, int64_t step, int64_t nex
     bad = write_blobs(file, blobs, n_blobs, failed, sizeof failed);
     stage("blobs");
   }
+  /* Flushed before the close, so that a failure to write is reported here
+   * and the close has nothing left to write: HDF5 1.10 keeps a file whose
+   * close failed half torn down, and a second close crashes it. */
+  if (!bad && H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) {
+    snprintf(failed, sizeof failed, "the file's metadata (at its flush)");
+    bad = 1;
+  }
+  if (!bad)
+    stage("flushed");
   if (bad)
     sd_h5_error(diag, tmp, NULL, "cannot write %s to the checkpoint", failed);
   if (H5Fclose(file) < 0 && !bad) {

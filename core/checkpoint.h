@@ -55,7 +55,8 @@ int sd_checkpoint_read(const char *path, double *time, int64_t *step, int64_t *n
 void sd_blobs_free(sd_blob *b, size_t n);
 
 /* For crash tests only: called at stages of sd_checkpoint_write ("created",
- * "particles", "pairs", "blobs", "closed", "renamed"). NULL removes it.
+ * "particles", "pairs", "blobs", "flushed", "closed", "renamed"). NULL
+ * removes it.
  * Process-global; not for use from several threads. */
 typedef void (*sd_checkpoint_hook)(const char *stage, void *user);
 void sd_checkpoint_set_test_hook(sd_checkpoint_hook hook, void *user);

@@ -229,6 +229,12 @@ int sd_h5_read_attr_string(hid_t obj, const char *name, char **value) {
   return *value ? 0 : -1;
 }
 
+int sd_h5_close_written(hid_t *ds) {
+  int rc = *ds >= 0 && H5Dclose(*ds) < 0 ? -1 : 0;
+  *ds = H5I_INVALID_HID;
+  return rc;
+}
+
 int sd_h5_string_dataset(hid_t loc, const char *name, const char *text) {
   int rc = -1;
   hid_t t = sd_h5_string_type(), space = H5Screate(H5S_SCALAR), ds = H5I_INVALID_HID;
@@ -238,7 +244,7 @@ int sd_h5_string_dataset(hid_t loc, const char *name, const char *text) {
   ds = H5Dcreate2(loc, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (ds < 0 || H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
     goto done;
-  rc = 0;
+  rc = sd_h5_close_written(&ds);
 done:
   sd_h5_close(&ds);
   sd_h5_close(&space);

@@ -35,6 +35,11 @@ void sd_h5_error(sd_diag *diag, const char *file, const char *hint, const char *
  * property list) and sets it to H5I_INVALID_HID. */
 void sd_h5_close(hid_t *id);
 
+/* Closes a dataset that was written into and sets it to H5I_INVALID_HID:
+ * 0, or -1 when the close failed. HDF5 may write a dataset's data only when
+ * it closes (from its sieve buffer), so a writer must check this close. */
+int sd_h5_close_written(hid_t *ds);
+
 /* A variable-length UTF-8 string type (close it with H5Tclose). */
 hid_t sd_h5_string_type(void);
 

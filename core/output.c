@@ -282,7 +282,7 @@ static int write_table(hid_t loc, const char *name, size_t rows, size_t cols,
     if (H5Dwrite(ds, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
       goto done;
   }
-  rc = 0;
+  rc = sd_h5_close_written(&ds);
 done:
   free(buf);
   sd_h5_close(&ds);
@@ -594,7 +594,8 @@ int sd_output_metric(sd_output *o, const char *name, const char *unit, double va
   if (ds >= 0)
     bad = H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) < 0 ||
           sd_h5_attr_string(ds, "unit", unit) < 0;
-  sd_h5_close(&ds);
+  if (sd_h5_close_written(&ds) < 0)
+    bad = 1;
   sd_h5_close(&space);
   if (bad) {
     pend(o, SLSDEM_ERR_IO, "cannot write metric '%s'", name);
@@ -677,7 +678,7 @@ static int write_component(hid_t group, const char *name, const sd_field *f, int
     goto done;
   if (sd_h5_attr_string(ds, "unit", f->unit) < 0)
     goto done;
-  rc = 0;
+  rc = sd_h5_close_written(&ds);
 done:
   sd_h5_close(&ds);
   sd_h5_close(&dcpl);
@@ -769,6 +770,12 @@ int sd_output_close(sd_output *o, int completed, sd_diag *diag) {
   sd_h5_close(&o->frames);
   sd_h5_close(&o->series_group);
   sd_h5_close(&o->metrics);
+  /* flushed first, so that a failure is reported here and the close has
+   * nothing left to write (a failed close leaves HDF5 1.10 half torn down) */
+  if (!rc && H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0) {
+    sd_h5_error(diag, o->partial, NULL, "cannot flush the output file");
+    rc = SLSDEM_ERR_IO;
+  }
   if (H5Fclose(o->file) < 0 && !rc) {
     sd_h5_error(diag, o->partial, NULL, "cannot close the output file");
     rc = SLSDEM_ERR_IO;

@@ -38,6 +38,7 @@ typedef struct twin_file {
   ino_t ino;
   int dirty;          /* something was written or truncated since the last commit */
   int kernel_copy;    /* copy_file_range works between the twins */
+  int broken;         /* a commit failed after publishing: no more writes (NAME is safe) */
   twin_range *ranges; /* written since the last commit, in order */
   size_t n_ranges, cap_ranges;
 } twin_file;
@@ -47,27 +48,34 @@ static hid_t twin_driver_id = H5I_INVALID_HID;
 /* ---- fault injection (tests) ---------------------------------------------- */
 
 static long fault_events, fault_at = -1;
-static int fault_torn;
+static int fault_how;
 
-long sd_twin_fault_arm(long n, int torn) {
+long sd_twin_fault_arm(long n, int how) {
   long seen = fault_events;
   fault_events = 0;
   fault_at = n;
-  fault_torn = torn;
+  fault_how = how;
   return seen;
 }
 
-/* Counts one event; returns 1 when this event is the armed one and a write
- * is to be torn (the caller writes half, then calls fault_die). Kills the
- * process outright when the event is not a tearable write. */
+enum { FAULT_NONE = 0, FAULT_TEAR = 1, FAULT_FAIL = 2 };
+
+/* Counts one event. When it is the armed one: kills the process (before the
+ * event), or returns FAULT_TEAR for a write to tear (the caller writes half,
+ * then calls fault_die), or FAULT_FAIL with errno = EIO for the caller to
+ * fail the event as the system would. */
 static int fault_event(int tearable) {
   long k = fault_events++;
   if (fault_at < 0 || k != fault_at)
-    return 0;
-  if (tearable && fault_torn)
-    return 1;
+    return FAULT_NONE;
+  if (fault_how == SD_TWIN_FAULT_FAIL) {
+    errno = EIO;
+    return FAULT_FAIL;
+  }
+  if (tearable && fault_how == SD_TWIN_FAULT_TEAR)
+    return FAULT_TEAR;
   raise(SIGKILL);
-  return 0;
+  return FAULT_NONE;
 }
 
 static void fault_die(void) { raise(SIGKILL); }
@@ -77,9 +85,11 @@ void sd_twin_force_mode(int mode) { force_mode = mode; }
 
 /* ---- errors ----------------------------------------------------------------- */
 
-static void push_errno(const char *what, const char *path) {
-  H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL,
-           H5E_CANTOPENFILE, "%s %s: %s", what, path, strerror(errno));
+/* Pushes what failed, with errno's reason, onto HDF5's error stack (minor:
+ * H5E_CANTOPENFILE, H5E_WRITEERROR, ...). */
+static void push_errno(hid_t minor, const char *what, const char *path) {
+  H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL, minor,
+           "%s %s: %s", what, path, strerror(errno));
 }
 
 /* ---- plain I/O ---------------------------------------------------------------- */
@@ -192,25 +202,30 @@ static int commit(twin_file *f) {
     f->dirty = 0;
     return 0;
   }
+  if (f->broken)
+    return -1;
   int from = f->cur, to = 1 - f->cur;
-  fault_event(0);
+  /* A failure before NAME changes leaves all as it was (a later flush tries
+   * again); after it, the twin that would take the next writes is the one at
+   * NAME, so the driver is broken and takes none. */
+  int fault = fault_event(0);
   if (f->mode == SD_TWIN_EXCHANGE) {
     /* One call swaps the names: NAME gets this commit, NAME.twin the previous one. */
-    if (renameat2(AT_FDCWD, f->twin_name[0], AT_FDCWD, f->name, RENAME_EXCHANGE) != 0) {
-      push_errno("cannot exchange with", f->name);
+    if (fault == FAULT_FAIL ||
+        renameat2(AT_FDCWD, f->twin_name[0], AT_FDCWD, f->name, RENAME_EXCHANGE) != 0) {
+      push_errno(H5E_WRITEERROR, "cannot exchange with", f->name);
       return -1;
     }
   } else {
-    if (link(f->twin_name[from], f->next_name) != 0) {
-      if (errno != EEXIST || unlink(f->next_name) != 0 ||
+    if (fault == FAULT_FAIL || link(f->twin_name[from], f->next_name) != 0) {
+      if (fault == FAULT_FAIL || errno != EEXIST || unlink(f->next_name) != 0 ||
           link(f->twin_name[from], f->next_name) != 0) {
-        push_errno("cannot link", f->next_name);
+        push_errno(H5E_WRITEERROR, "cannot link", f->next_name);
         return -1;
       }
     }
-    fault_event(0);
-    if (rename(f->next_name, f->name) != 0) {
-      push_errno("cannot rename over", f->name);
+    if (fault_event(0) == FAULT_FAIL || rename(f->next_name, f->name) != 0) {
+      push_errno(H5E_WRITEERROR, "cannot rename over", f->name);
       return -1;
     }
   }
@@ -221,8 +236,9 @@ static int commit(twin_file *f) {
     while (a < e) {
       size_t n = e - a < TWIN_COPY_BLOCK ? (size_t)(e - a) : TWIN_COPY_BLOCK;
       int torn = fault_event(1);
-      if (copy_range(f, from, to, (off_t)a, torn ? n / 2 : n) != 0) {
-        push_errno("cannot copy the last flush into the other twin of", f->name);
+      if (torn == FAULT_FAIL || copy_range(f, from, to, (off_t)a, torn ? n / 2 : n) != 0) {
+        push_errno(H5E_WRITEERROR, "cannot copy the last flush into the other twin of", f->name);
+        f->broken = 1;
         return -1;
       }
       if (torn)
@@ -230,9 +246,9 @@ static int commit(twin_file *f) {
       a += n;
     }
   }
-  fault_event(0);
-  if (ftruncate(f->fd[to], (off_t)f->eof) != 0) {
-    push_errno("cannot set the length of the other twin of", f->name);
+  if (fault_event(0) == FAULT_FAIL || ftruncate(f->fd[to], (off_t)f->eof) != 0) {
+    push_errno(H5E_TRUNCATED, "cannot set the length of the other twin of", f->name);
+    f->broken = 1;
     return -1;
   }
   f->cur = to;
@@ -287,13 +303,13 @@ static H5FD_t *twin_open(const char *name, unsigned flags, hid_t fapl, haddr_t m
   for (int k = 0; k < (f->mode == SD_TWIN_IN_PLACE ? 1 : 2); k++) {
     f->fd[k] = open(paths[k], O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (f->fd[k] < 0) {
-      push_errno("cannot create", paths[k]);
+      push_errno(H5E_CANTOPENFILE, "cannot create", paths[k]);
       goto fail;
     }
   }
   struct stat st;
   if (fstat(f->fd[0], &st) != 0) {
-    push_errno("cannot stat", name);
+    push_errno(H5E_CANTOPENFILE, "cannot stat", name);
     goto fail;
   }
   f->dev = st.st_dev;
@@ -317,7 +333,7 @@ fail:
 
 static herr_t twin_close(H5FD_t *file) {
   twin_file *f = (twin_file *)file;
-  herr_t rc = commit(f) == 0 ? 0 : -1;
+  herr_t rc = f->broken || commit(f) == 0 ? 0 : -1; /* broken: NAME is the last flush */
   for (int k = 0; k < 2; k++) {
     if (f->fd[k] >= 0 && close(f->fd[k]) != 0)
       rc = -1;
@@ -389,11 +405,17 @@ static herr_t twin_write(H5FD_t *file, H5FD_mem_t type, hid_t dxpl, haddr_t addr
   twin_file *f = (twin_file *)file;
   if (addr == HADDR_UNDEF || addr + size > f->eoa)
     return -1;
+  if (f->broken) {
+    H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL,
+             H5E_WRITEERROR, "%s: an earlier flush failed; the file keeps its last flush", f->name);
+    return -1;
+  }
   int torn = fault_event(1);
   if (f->mode != SD_TWIN_IN_PLACE && note_range(f, addr, addr + size) != 0)
     return -1;
-  if (write_all(f->fd[f->cur], buf, torn ? size / 2 : size, (off_t)addr) != 0) {
-    push_errno("cannot write", f->name);
+  if (torn == FAULT_FAIL ||
+      write_all(f->fd[f->cur], buf, torn ? size / 2 : size, (off_t)addr) != 0) {
+    push_errno(H5E_WRITEERROR, "cannot write", f->name);
     return -1;
   }
   if (torn)
@@ -416,11 +438,10 @@ static herr_t twin_truncate(H5FD_t *file, hid_t dxpl, hbool_t closing) {
   (void)dxpl;
   (void)closing;
   twin_file *f = (twin_file *)file;
-  if (f->eoa == f->eof)
-    return 0;
-  fault_event(0);
-  if (ftruncate(f->fd[f->cur], (off_t)f->eoa) != 0) {
-    push_errno("cannot set the length of", f->name);
+  if (f->eoa == f->eof || f->broken)
+    return f->broken ? -1 : 0;
+  if (fault_event(0) == FAULT_FAIL || ftruncate(f->fd[f->cur], (off_t)f->eoa) != 0) {
+    push_errno(H5E_TRUNCATED, "cannot set the length of", f->name);
     return -1;
   }
   f->eof = f->eoa;
@@ -468,8 +489,8 @@ sd_twin_mode sd_twin_choose_mode(const char *path, char *why, size_t why_len) {
   unlink(b);
   int fa = open(a, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   int fb = fa < 0 ? -1 : open(b, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fa < 0 || fb < 0)
-    snprintf(why, why_len, "cannot create %s: %s", fa < 0 ? a : b, strerror(errno));
+  if (fa < 0 || fb < 0) /* the directory takes no file: creating the output will say so */
+    mode = SD_TWIN_EXCHANGE;
   else if (renameat2(AT_FDCWD, a, AT_FDCWD, b, RENAME_EXCHANGE) == 0)
     mode = SD_TWIN_EXCHANGE;
   else {

@@ -25,7 +25,9 @@
  * place, as HDF5's sec2 driver does, and a kill during a flush can damage it.
  *
  * Guarantees are against the death of the process, not of the machine: no
- * flush calls fsync (the caller does, when it closes the file).
+ * flush calls fsync (the caller does, when it closes the file). A flush that
+ * fails once it has renamed (bringing the other twin up to date) leaves NAME
+ * at that flush and refuses every later write: the file stays as it was.
  *
  * Limits: create only (H5F_ACC_TRUNC); one writer; a reader that keeps NAME
  * open across two flushes sees the file change under it. After a crash the
@@ -53,16 +55,20 @@ int sd_twin_set_driver(hid_t fapl, sd_twin_mode mode);
 
 /* The best mode the directory of path allows: exchange, else link, else in
  * place (with the reason in why). Probes with two files NAME.probe0/1 and
- * leaves none. */
+ * leaves none. A directory where no file can be created gets exchange: the
+ * creation of the file itself then fails with its own error. */
 sd_twin_mode sd_twin_choose_mode(const char *path, char *why, size_t why_len);
 
-/* Test hook. Counts file events of the driver (write, truncate, link,
- * rename, and each copy into the other twin) in this process. Arming with
- * n >= 0 makes event number n from now on kill the process with SIGKILL,
- * before the event when torn = 0, and halfway through a write (its first
- * half reaches the file) when torn = 1. n < 0 disarms. Returns the number of
- * events since the previous call. */
-long sd_twin_fault_arm(long n, int torn);
+/* Test hook. Counts file events of the driver (write, truncate, exchange,
+ * link, rename, and each copy into the other twin) in this process. Arming
+ * with n >= 0 makes event number n from now on go wrong as how says. n < 0
+ * disarms. Returns the number of events since the previous call. */
+enum {
+  SD_TWIN_FAULT_KILL = 0, /* SIGKILL before the event */
+  SD_TWIN_FAULT_TEAR = 1, /* a write: half of it reaches the file, then SIGKILL (else KILL) */
+  SD_TWIN_FAULT_FAIL = 2  /* the event fails with EIO, as a full or broken disk would */
+};
+long sd_twin_fault_arm(long n, int how);
 
 /* Test hook: mode >= 0 makes sd_twin_set_driver use that mode whatever it is
  * asked (to compare the modes, and to show what the twins prevent); -1

@@ -105,6 +105,27 @@ static inline int tu_hot_frame_matches(hid_t f, int k, size_t n) {
   return ok;
 }
 
+/* Forks a child that talks to its parent through a pipe. In the child:
+ * returns 0 with *to_parent the pipe's writing end. In the parent: returns
+ * the child's pid (or -1) with *from_child the reading end. Each side's other
+ * end is closed. stdio is flushed first, so nothing buffered is written twice. */
+static inline pid_t tu_fork_piped(int *from_child, int *to_parent) {
+  int fds[2];
+  *from_child = *to_parent = -1;
+  if (pipe(fds) != 0)
+    return -1;
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    *to_parent = fds[1];
+  } else {
+    close(fds[1]);
+    *from_child = fds[0];
+  }
+  return pid;
+}
+
 static inline int tu_exists(const char *path) {
   struct stat st;
   return stat(path, &st) == 0;

@@ -75,19 +75,16 @@ static void run_case(enum death how, long delay_us) {
   char *dir = tu_scratch_dir("output_crash");
   char *path = tu_path(dir, "run.h5"), *partial = tu_path(dir, "run.h5.partial");
   char *xdmf = tu_path(dir, "run.xdmf2");
-  int fds[2];
-  CHECK(pipe(fds) == 0);
-  fflush(NULL);
-  pid_t pid = fork();
+  int from_child, to_parent;
+  pid_t pid = tu_fork_piped(&from_child, &to_parent);
+  CHECK(pid >= 0);
   if (pid == 0) {
-    close(fds[0]);
-    child(path, how, fds[1]);
+    child(path, how, to_parent);
     _exit(14);
   }
-  close(fds[1]);
   int n_done = 0;
   unsigned char b;
-  while (read(fds[0], &b, 1) == 1) {
+  while (read(from_child, &b, 1) == 1) {
     n_done = b;
     if (how == DIE_KILLED_BY_PARENT && n_done >= 5) {
       struct timespec d = {0, delay_us * 1000};
@@ -98,9 +95,9 @@ static void run_case(enum death how, long delay_us) {
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  while (read(fds[0], &b, 1) == 1) /* frames the child finished before the kill landed */
+  while (read(from_child, &b, 1) == 1) /* frames the child finished before the kill landed */
     n_done = b;
-  close(fds[0]);
+  close(from_child);
   if (how == DIE_ABORT)
     CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGABRT);
   else if (how == DIE_EXIT)

@@ -24,27 +24,40 @@
 #define N_ROWS 600
 #define N_BEFORE 5 /* frames finished before the armed frame */
 
-/* The child: frames 0 .. N_BEFORE from seeds 0 .. N_BEFORE, the last one
- * armed to die at event arm_at. If it lives, it sends the number of events
- * that frame took and exits without closing the file. */
-static void child(const char *path, long arm_at, int torn, sd_twin_mode mode, int fd) {
+/* In a child: opens the output at path in the given mode and writes frames
+ * 0 .. N_BEFORE from seeds 0 .. N_BEFORE, each after a series row, the last
+ * one with event arm_at armed to go wrong as how says. Returns the last
+ * frame's result; *o is left open. */
+static int write_armed_frames(const char *path, sd_twin_mode mode, long arm_at, int how,
+                              sd_output **o, sd_diag *diag) {
   static const char *fields[] = {"temperature"};
   sd_twin_force_mode(mode);
-  sd_diag diag = {0};
-  sd_output *o = NULL;
-  if (sd_output_open(&o, path, NULL, 0, &diag) != 0)
+  if (sd_output_open(o, path, NULL, 0, diag) != 0)
     _exit(10);
+  int rc = 0;
   for (int k = 0; k <= N_BEFORE; k++) {
     sd_particles p;
     if (tu_hot_particles(&p, N_ROWS, (uint64_t)k) != 0)
       _exit(13);
-    sd_output_series(o, "frame.index", "1", k * 0.5, k);
+    sd_output_series(*o, "frame.index", "1", k * 0.5, k);
     if (k == N_BEFORE)
-      sd_twin_fault_arm(arm_at, torn);
-    if (sd_output_frame(o, k * 0.5, k, &p.set, fields, 1, &diag) != 0)
-      _exit(11);
+      sd_twin_fault_arm(arm_at, how);
+    rc = sd_output_frame(*o, k * 0.5, k, &p.set, fields, 1, diag);
     sd_particles_free(&p);
+    if (rc && k < N_BEFORE)
+      _exit(11);
   }
+  return rc;
+}
+
+/* The child of a kill sweep: if it lives, it sends the number of events the
+ * armed frame took and exits without closing the file. */
+static void child(const char *path, long arm_at, int torn, sd_twin_mode mode, int fd) {
+  sd_diag diag = {0};
+  sd_output *o = NULL;
+  if (write_armed_frames(path, mode, arm_at, torn ? SD_TWIN_FAULT_TEAR : SD_TWIN_FAULT_KILL, &o,
+                         &diag) != 0)
+    _exit(11);
   long events = sd_twin_fault_arm(-1, 0);
   if (write(fd, &events, sizeof events) != (ssize_t)sizeof events)
     _exit(12);
@@ -53,9 +66,10 @@ static void child(const char *path, long arm_at, int torn, sd_twin_mode mode, in
 
 /* Number of complete frames in the file (each compared bit for bit with
  * what the child wrote), or -1 when the file does not open, a frame is
- * damaged, or /frames@count disagrees with the groups. Quiet: failures are
+ * damaged, /frames@count disagrees with the groups, or the series does not
+ * hold one row per frame (or one more, with extra_row_ok). Quiet: failures are
  * expected in single mode. */
-static int complete_frames(const char *partial) {
+static int complete_frames(const char *partial, int extra_row_ok) {
   hid_t f = H5Fopen(partial, H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0)
     return -1;
@@ -82,7 +96,8 @@ static int complete_frames(const char *partial) {
     double v[N_BEFORE + 2];
     hid_t sp = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
     hssize_t n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
-    ok = n == count && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0;
+    ok = (n == count || (extra_row_ok && n == count + 1)) && n <= N_BEFORE + 2 &&
+         H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0;
     for (hssize_t k = 0; ok && k < n; k++)
       ok = v[k] == (double)k;
     if (sp >= 0)
@@ -107,18 +122,14 @@ static sweep run_sweep(sd_twin_mode mode, int torn) {
   char *dir = tu_scratch_dir("output_kill");
   char *path = tu_path(dir, "run.h5"), *partial = tu_path(dir, "run.h5.partial");
   for (long n = 0;; n++) {
-    int fds[2];
-    CHECK(pipe(fds) == 0);
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid == 0) {
-      close(fds[0]);
-      child(path, n, torn, mode, fds[1]);
-    }
-    close(fds[1]);
+    int from_child, to_parent;
+    pid_t pid = tu_fork_piped(&from_child, &to_parent);
+    CHECK(pid >= 0);
+    if (pid == 0)
+      child(path, n, torn, mode, to_parent);
     long events = -1;
-    ssize_t got = read(fds[0], &events, sizeof events);
-    close(fds[0]);
+    ssize_t got = read(from_child, &events, sizeof events);
+    close(from_child);
     int status = 0;
     waitpid(pid, &status, 0);
     if (WIFEXITED(status)) { /* lived: n is past the frame's last event */
@@ -129,7 +140,7 @@ static sweep run_sweep(sd_twin_mode mode, int torn) {
     }
     CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
     s.points++;
-    int frames = complete_frames(partial);
+    int frames = complete_frames(partial, 0);
     if (frames < 0)
       s.unreadable++;
     else {
@@ -143,6 +154,64 @@ static sweep run_sweep(sd_twin_mode mode, int torn) {
       CHECK(!"the armed frame never ended");
       break;
     }
+  }
+  free(path);
+  free(partial);
+  tu_remove_dir(dir);
+  free(dir);
+  return s;
+}
+
+/* Failing events (EIO) instead of deaths: a writer with five finished frames
+ * has event n of the sixth frame and its early close fail, for every n. The
+ * frame or the close must report the failure, and the .partial file must hold
+ * five or six complete frames, six whenever the frame call succeeded. */
+typedef struct fail_sweep {
+  int points, frame_failed, close_failed, with_sixth, damaged;
+} fail_sweep;
+
+static fail_sweep run_fail_sweep(sd_twin_mode mode) {
+  fail_sweep s = {0, 0, 0, 0, 0};
+  char *dir = tu_scratch_dir("output_fail");
+  char *path = tu_path(dir, "run.h5"), *partial = tu_path(dir, "run.h5.partial");
+  for (long n = 0; n < 100000; n++) {
+    int from_child, to_parent;
+    pid_t pid = tu_fork_piped(&from_child, &to_parent);
+    CHECK(pid >= 0);
+    if (pid == 0) {
+      sd_diag diag = {0};
+      sd_output *o = NULL;
+      int rc[2] = {write_armed_frames(path, mode, n, SD_TWIN_FAULT_FAIL, &o, &diag), 0};
+      rc[1] = sd_output_close(o, 0, &diag);
+      long report[3] = {rc[0] != 0, rc[1] != 0, sd_twin_fault_arm(-1, 0)};
+      /* a failure is said, naming the file */
+      if ((rc[0] || rc[1]) && (!diag.text || !strstr(diag.text, "run.h5.partial")))
+        _exit(15);
+      sd_diag_free(&diag);
+      if (write(to_parent, report, sizeof report) != (ssize_t)sizeof report)
+        _exit(12);
+      _exit(0);
+    }
+    long report[3] = {0, 0, -1};
+    ssize_t got = read(from_child, report, sizeof report);
+    close(from_child);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0 && got == (ssize_t)sizeof report);
+    if (got != (ssize_t)sizeof report || report[2] <= n) /* no event n: past the last one */
+      break;
+    s.points++;
+    s.frame_failed += report[0] != 0;
+    s.close_failed += report[1] != 0;
+    CHECK(report[0] || report[1]); /* every failure is reported */
+    /* the row given before a frame that failed is written by the close */
+    int frames = complete_frames(partial, report[0] != 0);
+    if (frames < 0 || frames < N_BEFORE || (!report[0] && frames != N_BEFORE + 1)) {
+      s.damaged++;
+      fprintf(stderr, "mode %d, failed event %ld: %d complete frames (frame call %s)\n", (int)mode,
+              n, frames, report[0] ? "failed" : "succeeded");
+    }
+    s.with_sixth += frames == N_BEFORE + 1;
   }
   free(path);
   free(partial);
@@ -194,7 +263,7 @@ static void check_leftovers(void) {
     else
       sd_output_abort(o);
     if (completed == 0)
-      CHECK(complete_frames(partial) == 3);
+      CHECK(complete_frames(partial, 0) == 3);
     list_dir(dir, names, sizeof names);
     printf("after %s: %s\n",
            completed == 1   ? "a completed close"
@@ -205,7 +274,7 @@ static void check_leftovers(void) {
                         : completed == 0 ? "run.h5.partial run.xdmf2 "
                                          : "") == 0);
     if (completed == 1)
-      CHECK(complete_frames(path) == 3);
+      CHECK(complete_frames(path, 0) == 3);
     sd_diag_free(&diag);
   }
   free(path);
@@ -234,6 +303,13 @@ int main(void) {
       /* The armed frame is either wholly there or wholly absent, and both happen. */
       CHECK(w->with_sixth > 0 && w->with_sixth < w->points);
     }
+  for (int mode = SD_TWIN_EXCHANGE; mode <= SD_TWIN_LINK; mode++) {
+    fail_sweep f = run_fail_sweep((sd_twin_mode)mode);
+    printf("%-8s failed events: %3d points, the frame failed at %d, the close at %d, %d damaged "
+           "files, %d with the sixth frame\n",
+           mode_names[mode], f.points, f.frame_failed, f.close_failed, f.damaged, f.with_sixth);
+    CHECK(f.points > 0 && f.damaged == 0 && f.frame_failed > 0);
+  }
   /* The negative control: in place, some kill point damages the file. */
   CHECK(sw[0][0].unreadable + sw[0][1].unreadable > 0);
   sd_twin_force_mode(-1);
