@@ -818,6 +818,11 @@ enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
  * pairs lie in a few chunks of low rows) */
 enum { OWNER_SHIFT = 7 };
 
+/* How many listed pairs ahead the pair loop asks for the partner's packed
+ * row: the rows i follow the list's order, which the hardware prefetcher
+ * sees, but the partners j are spread over the bed. */
+enum { PREFETCH_AHEAD = 16 };
+
 typedef struct contact_block {
   int n;
   size_t q[CB], i[CB], j[CB];
@@ -1198,6 +1203,12 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     size_t q = list ? (size_t)(list[e] >> 2) : e;
     unsigned side = list ? (unsigned)(list[e] & 3u) : 3u;
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    if (e + PREFETCH_AHEAD < q1) { /* both lines of the row (PK = 16 doubles) */
+      size_t qa = list ? (size_t)(list[e + PREFETCH_AHEAD] >> 2) : e + PREFETCH_AHEAD;
+      const double *pa = P + PK * (size_t)a->pairs[qa].j;
+      __builtin_prefetch(pa);
+      __builtin_prefetch(pa + 8);
+    }
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
     int skip = (coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j]);
