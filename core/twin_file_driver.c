@@ -2,6 +2,8 @@
 #define _GNU_SOURCE
 #include "twin_file_driver.h"
 
+#include "atomic_file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -127,16 +129,6 @@ static int read_all(int fd, void *buf, size_t size, off_t at) {
     at += n;
   }
   return 0;
-}
-
-static char *concat(const char *a, const char *b) {
-  size_t la = strlen(a), lb = strlen(b);
-  char *s = malloc(la + lb + 1);
-  if (s) {
-    memcpy(s, a, la);
-    memcpy(s + la, b, lb + 1);
-  }
-  return s;
 }
 
 /* ---- the commit ------------------------------------------------------------------ */
@@ -275,8 +267,8 @@ static H5FD_t *twin_open(const char *name, unsigned flags, hid_t fapl, haddr_t m
   f->kernel_copy = 1;
   f->fd[0] = f->fd[1] = -1;
   f->name = strdup(name);
-  char *stale[4] = {concat(name, ".twin"), concat(name, ".twin0"), concat(name, ".twin1"),
-                    concat(name, ".next")};
+  char *stale[4] = {sd_path_concat(name, ".twin"), sd_path_concat(name, ".twin0"),
+                    sd_path_concat(name, ".twin1"), sd_path_concat(name, ".next")};
   int ok = f->name && stale[0] && stale[1] && stale[2] && stale[3];
   /* Leftovers of a writer that died: a stale twin may still be linked to a
    * stale NAME, so each is unlinked before anything is created. */
@@ -479,7 +471,7 @@ int sd_twin_set_driver(hid_t fapl, sd_twin_mode mode) {
 }
 
 sd_twin_mode sd_twin_choose_mode(const char *path, char *why, size_t why_len) {
-  char *a = concat(path, ".probe0"), *b = concat(path, ".probe1");
+  char *a = sd_path_concat(path, ".probe0"), *b = sd_path_concat(path, ".probe1");
   sd_twin_mode mode = SD_TWIN_IN_PLACE;
   if (!a || !b) {
     snprintf(why, why_len, "out of memory");
