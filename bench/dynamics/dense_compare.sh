@@ -33,7 +33,6 @@ work=${TMPDIR:-/tmp}/slsdem_dense_$$
 mkdir -p "$work"
 trap 'rm -rf "$work"' EXIT
 metric() { awk -F'\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
-cpu() { awk '/ s cpu$/ { print $(NF - 1) }' "$1"; }
 . "$here/median.sh"
 t0=$(/usr/bin/python3 -c 'import sys, h5py
 print(repr(float(h5py.File(sys.argv[1], "r").attrs["time"])))' "$ck")
@@ -54,7 +53,7 @@ for kv in ${DENSE_SET:-}; do
 done
 ours_run() { # end_time tag
   # shellcheck disable=SC2086 # extra: one word per option
-  (cd "$work" && /usr/bin/time -f "%U %S %e s cpu" -o "time_$2.txt" "$slsdem" run "$pipe" --quiet \
+  (cd "$work" && /usr/bin/python3 "$here/rusage.py" "time_$2.txt" "$slsdem" run "$pipe" --quiet \
     --threads "$threads" --restart "$ck" --set run.end_time="$1" --set modules.dynamics.dem.dt_fraction="$frac" \
     $extra --set outputs.file="out_$2.h5" --metrics-tsv "m_$2.tsv" > /dev/null)
   if [ "$threads" -gt 1 ]; then awk '{ print $3 }' "$work/time_$2.txt"; else awk '{ print $1 + $2 }' "$work/time_$2.txt"; fi
