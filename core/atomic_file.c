@@ -81,7 +81,9 @@ int sd_atomic_commit(const char *tmp, const char *path, char *why, size_t why_le
   return sd_fsync_parent_dir(path, why, why_len);
 }
 
-int sd_atomic_write(const char *path, const void *data, size_t len, char *why, size_t why_len) {
+/* durable: fsync the file before the rename and the directory after it. */
+static int write_then_rename(const char *path, const void *data, size_t len, int durable, char *why,
+                             size_t why_len) {
   char *tmp = sd_path_concat(path, ".tmp");
   if (!tmp) {
     snprintf(why, why_len, "%s: out of memory", path);
@@ -108,7 +110,7 @@ int sd_atomic_write(const char *path, const void *data, size_t len, char *why, s
     p += w;
     left -= (size_t)w;
   }
-  if (!rc && fsync(fd) != 0) {
+  if (!rc && durable && fsync(fd) != 0) {
     snprintf(why, why_len, "%s: fsync failed: %s", tmp, strerror(errno));
     rc = SLSDEM_ERR_IO;
   }
@@ -122,8 +124,16 @@ int sd_atomic_write(const char *path, const void *data, size_t len, char *why, s
   }
   if (rc)
     unlink(tmp);
-  else
+  else if (durable)
     rc = sd_fsync_parent_dir(path, why, why_len);
   free(tmp);
   return rc;
+}
+
+int sd_atomic_write(const char *path, const void *data, size_t len, char *why, size_t why_len) {
+  return write_then_rename(path, data, len, 1, why, why_len);
+}
+
+int sd_atomic_replace(const char *path, const void *data, size_t len, char *why, size_t why_len) {
+  return write_then_rename(path, data, len, 0, why, why_len);
 }

@@ -14,6 +14,12 @@
 /* Replaces path by a file holding data[0..len) (temp name: path + ".tmp"). */
 int sd_atomic_write(const char *path, const void *data, size_t len, char *why, size_t why_len);
 
+/* The same without the two fsyncs: a reader, or a run restarted after this
+ * process died, still sees the old or the new file whole, but a crash of the
+ * machine may lose either. For files rewritten often whose data is not
+ * fsynced either (the XDMF sidecar during a run). */
+int sd_atomic_replace(const char *path, const void *data, size_t len, char *why, size_t why_len);
+
 /* Makes a finished file durable and moves it into place: fsync(tmp),
  * rename(tmp, path), fsync(directory of path). Used for files written by
  * another library (HDF5) under a temporary name. */

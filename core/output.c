@@ -238,7 +238,12 @@ static int xdmf_write(sd_output *o, const char *h5_file, sd_diag *diag) {
     rc = SLSDEM_ERR_NOMEM;
   } else {
     char why[600];
-    rc = sd_atomic_write(o->xdmf_path, t.s, t.len, why, sizeof why);
+    /* During the run the HDF5 file is not fsynced at its flushes, so neither
+     * is the sidecar that names it (an fsync per frame cost up to 13 ms on a
+     * busy disk); the last rewrite, naming the completed file, is durable. */
+    int final = strcmp(h5_file, o->path) == 0;
+    rc = final ? sd_atomic_write(o->xdmf_path, t.s, t.len, why, sizeof why)
+               : sd_atomic_replace(o->xdmf_path, t.s, t.len, why, sizeof why);
     if (rc)
       sd_diag_error(diag, (sd_mark){o->xdmf_path, 0, 0}, why, NULL,
                     "cannot write the XDMF sidecar");
