@@ -87,11 +87,18 @@ void sd_twin_force_mode(int mode) { force_mode = mode; }
 
 /* ---- errors ----------------------------------------------------------------- */
 
-/* Pushes what failed, with errno's reason, onto HDF5's error stack (minor:
- * H5E_CANTOPENFILE, H5E_WRITEERROR, ...). */
+/* Pushes msg onto HDF5's error stack (minor: H5E_CANTOPENFILE,
+ * H5E_WRITEERROR, ...). */
+static void push_error(hid_t minor, const char *msg) {
+  H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL, minor, "%s",
+           msg);
+}
+
+/* What failed on path, with errno's reason. */
 static void push_errno(hid_t minor, const char *what, const char *path) {
-  H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL, minor,
-           "%s %s: %s", what, path, strerror(errno));
+  char msg[1200];
+  snprintf(msg, sizeof msg, "%s %s: %s", what, path, strerror(errno));
+  push_error(minor, msg);
 }
 
 /* ---- plain I/O ---------------------------------------------------------------- */
@@ -255,8 +262,7 @@ static H5FD_t *twin_open(const char *name, unsigned flags, hid_t fapl, haddr_t m
   if (!name || !*name || maxaddr == 0 || maxaddr == HADDR_UNDEF || maxaddr > TWIN_MAXADDR)
     return NULL;
   if (!(flags & H5F_ACC_TRUNC) || !(flags & H5F_ACC_RDWR)) {
-    H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL,
-             H5E_CANTOPENFILE, "the twin file driver only creates files (H5F_ACC_TRUNC)");
+    push_error(H5E_CANTOPENFILE, "the twin file driver only creates files (H5F_ACC_TRUNC)");
     return NULL;
   }
   const twin_info *info = H5Pget_driver_info(fapl);
@@ -398,8 +404,10 @@ static herr_t twin_write(H5FD_t *file, H5FD_mem_t type, hid_t dxpl, haddr_t addr
   if (addr == HADDR_UNDEF || addr + size > f->eoa)
     return -1;
   if (f->broken) {
-    H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL,
-             H5E_WRITEERROR, "%s: an earlier flush failed; the file keeps its last flush", f->name);
+    char msg[1100];
+    snprintf(msg, sizeof msg, "%s: an earlier flush failed; the file keeps its last flush",
+             f->name);
+    push_error(H5E_WRITEERROR, msg);
     return -1;
   }
   int torn = fault_event(1);
