@@ -8,9 +8,13 @@
 # of grain-steps taken in free flight), steps (LAMMPS's fixed steps against the adaptive
 # sub-steps), the frozen deep bed (grains integrated in stage 2), the CPU time of stage 1,
 # and when each code meets slsdem's settle test (kinetic energy per grain below
-# settle_energy, mean min(1, |F|/mg) below settle_force_ratio).
+# settle_energy, mean min(1, |F|/mg) below settle_force_ratio). Stage 2 in LAMMPS starts from
+# slsdem's grains 10 us after the layer's insertion (E2E_LAMMPS_FROM, s; LAMMPS has no
+# deposit; the springs are not carried over), at the same time as slsdem's stage 2 on the
+# other core; then the whole layer of both codes.
 # usage: e2e_compare.sh SLSDEM [DT_FRACTION [LMP]]   (needs /usr/bin/python3 with h5py)
 # E2E_KEEP=DIR keeps stage 1's checkpoint (ck1.h5, at its end) and stage 2's outputs there.
+# E2E_STAGE2_ONLY=CK runs stage 2 only (both codes), from CK, a checkpoint of stage 1's end.
 set -e
 slsdem=${1:?usage: e2e_compare.sh path/to/slsdem [dt_fraction [lmp]]}
 slsdem=$(cd "$(dirname "$slsdem")" && pwd)/$(basename "$slsdem") # the jobs run in their own dirs
@@ -23,13 +27,36 @@ mkdir -p "$work/s1" "$work/s2"
 trap 'rm -rf "$work"' EXIT
 metric() { awk -F'\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
 cpu() { awk '/ s user$/ { print $(NF - 2) }' "$1"; }
+ck_time() { # the time of a checkpoint, s
+  /usr/bin/python3 -c 'import sys, h5py
+print(repr(float(h5py.File(sys.argv[1], "r").attrs["time"])))' "$1"
+}
+stage1_metrics() {
+  s1_steps=$(metric "$work/s1/m.tsv" dynamics.dem.steps)
+  s1_ps=$(metric "$work/s1/m.tsv" dynamics.dem.particle_steps)
+  s1_cs=$(metric "$work/s1/m.tsv" dynamics.dem.coasting_steps)
+}
 t1=${E2E_STAGE1:-0.0199} # s: the end of stage 1 (E2E_STAGE1 and E2E_END shorten a smoke run)
 t_end=${E2E_END:-0.04}
+t_lmp2=${E2E_LAMMPS_FROM:-0.02001}
+ck_given=${E2E_STAGE2_ONLY:-}
+if [ -n "$ck_given" ]; then
+  ck_given=$(cd "$(dirname "$ck_given")" && pwd)/$(basename "$ck_given")
+  t1=$(ck_time "$ck_given")
+fi
 
 have_lmp=0
+command -v "$lmp" > /dev/null && have_lmp=1
 lsteps=$(awk -v t="$t1" 'BEGIN { printf "%d", t / 4.0e-8 + 0.5 }')
-if command -v "$lmp" > /dev/null; then
-  have_lmp=1
+if [ -n "$ck_given" ]; then
+  # stage 1's metrics, from a run that ends where the checkpoint is
+  (cd "$work/s1" && "$slsdem" run "$pipe" --quiet --threads 1 --restart "$ck_given" \
+    --set run.end_time="$t1" --set modules.dynamics.dem.dt_fraction="$frac" --metrics-tsv m.tsv > out.txt)
+  ck1=$ck_given
+  echo "slsdem, dt_fraction $frac, one thread: stage 1 not run (stage 2 from $(basename "$ck_given"), t = $t1 s)"
+else
+ck1=$work/s1/ck.h5
+if [ "$have_lmp" = 1 ]; then
   mkdir -p "$work/lmp"
   (cd "$work/lmp" && "$slsdem" run "$pipe" --quiet --set run.end_time=1.0e-8 > /dev/null &&
     /usr/bin/python3 "$here/h5_to_lammps.py" bed_pa12.h5 cloud.data 0 2e-3 0 2e-3 0 2e-3 1030 &&
@@ -67,10 +94,8 @@ print(round(h5py.File(sys.argv[1], "r").attrs["time"] / float(sys.argv[2]) * 20)
   sleep 1
 done
 wait "$time_pid"
-[ -n "${E2E_KEEP:-}" ] && mkdir -p "$E2E_KEEP" && cp "$work/s1/ck.h5" "$E2E_KEEP/ck1.h5"
-s1_steps=$(metric "$work/s1/m.tsv" dynamics.dem.steps)
-s1_ps=$(metric "$work/s1/m.tsv" dynamics.dem.particle_steps)
-s1_cs=$(metric "$work/s1/m.tsv" dynamics.dem.coasting_steps)
+if [ -n "${E2E_KEEP:-}" ]; then mkdir -p "$E2E_KEEP" && cp "$work/s1/ck.h5" "$E2E_KEEP/ck1.h5"; fi
+stage1_metrics
 s1_settle=$(metric "$work/s1/m.tsv" dynamics.dem.settle_time)
 s1_cpu=$(cpu "$work/s1/time.txt")
 echo "20 $s1_cpu" >> "$work/s1/timeline.txt" # the last checkpoint is the end
@@ -116,11 +141,28 @@ if [ "$have_lmp" = 1 ]; then
 else
   echo "LAMMPS ($lmp) not installed: no comparison"
 fi
+fi # stage 1
+[ -n "$ck_given" ] && stage1_metrics
+# stage 2 in LAMMPS, on the other core: slsdem's grains at t_lmp2, converted
+l2=0
+if [ "$have_lmp" = 1 ] && awk -v a="$t1" -v b="$t_lmp2" -v e="$t_end" 'BEGIN { exit !(a < b && b < e) }'; then
+  l2=1
+  mkdir -p "$work/lmp2"
+  (cd "$work/lmp2" && "$slsdem" run "$pipe" --quiet --threads 1 --restart "$ck1" \
+    --set run.end_time="$t_lmp2" --set modules.dynamics.dem.dt_fraction="$frac" \
+    --set outputs.checkpoint.file=ck.h5 --set outputs.checkpoint.every=1.0e-5 > out.txt)
+  l2_t=$(ck_time "$work/lmp2/ck.h5")
+  l2_steps=$(awk -v a="$l2_t" -v e="$t_end" 'BEGIN { printf "%d", (e - a) / 4.0e-8 + 0.5 }')
+  (cd "$work/lmp2" && /usr/bin/python3 "$here/checkpoint_to_lammps.py" ck.h5 layer.data 0 2e-3 0 2e-3 0 2e-3 1030 > /dev/null &&
+    OMP_NUM_THREADS=1 "$lmp" -nocite -log none -var data layer.data -var steps "$l2_steps" -var here "$here" \
+      -in "$here/lammps_cloud.in" > lmp.txt 2>&1) &
+  lmp2_pid=$!
+fi
 # stage 2: the layer, restarted from stage 1's checkpoint (the metrics carry on)
 (cd "$work/s2" && /usr/bin/time -f "%e s wall %U s user" "$slsdem" run "$pipe" --quiet --threads 1 \
-  --restart "$work/s1/ck.h5" --set run.end_time="$t_end" --set modules.dynamics.dem.dt_fraction="$frac" --metrics-tsv m.tsv \
+  --restart "$ck1" --set run.end_time="$t_end" --set modules.dynamics.dem.dt_fraction="$frac" --metrics-tsv m.tsv \
   > out.txt 2> time.txt)
-[ -n "${E2E_KEEP:-}" ] && cp "$work/s2/bed_pa12.h5" "$work/s2/m.tsv" "$E2E_KEEP/"
+if [ -n "${E2E_KEEP:-}" ]; then mkdir -p "$E2E_KEEP" && cp "$work/s2/bed_pa12.h5" "$work/s2/m.tsv" "$E2E_KEEP/"; fi
 all_steps=$(metric "$work/s2/m.tsv" dynamics.dem.steps)
 all_ps=$(metric "$work/s2/m.tsv" dynamics.dem.particle_steps)
 all_cs=$(metric "$work/s2/m.tsv" dynamics.dem.coasting_steps)
@@ -137,3 +179,18 @@ import sys, h5py
 fr = h5py.File(sys.argv[1], "r")["frames"]
 print("  frozen grains in the frames of stage 2: " + ", ".join("%d at %.3g ms" % (fr[k]["dynamics.dem.frozen"][()].sum(), 1e3 * fr[k].attrs["time"]) for k in sorted(fr.keys())))
 ' "$work/s2/bed_pa12.h5"
+if [ "$l2" = 1 ]; then
+  wait "$lmp2_pid"
+  loop2=$(awk '/^Loop time of/ { print $4 }' "$work/lmp2/lmp.txt")
+  use2=$(awk '/% CPU use with/ { sub("%", "", $1); print $1 }' "$work/lmp2/lmp.txt")
+  n2=$(awk '/^Loop time of/ { print $(NF - 1) }' "$work/lmp2/lmp.txt")
+  [ -n "$loop2" ] || { tail -5 "$work/lmp2/lmp.txt"; exit 1; }
+  awk -v l="$loop2" -v u="$use2" -v ls="$l2_steps" -v n="$n2" -v a="$l2_t" -v e="$t_end" -v t="$t1" \
+    -v s="$all_steps" -v s1="$s1_steps" -v p="$all_ps" -v p1="$s1_ps" -v c="$s2_cpu" -v c1="${s1_cpu:-}" -v lc1="${loop:-}" -v lu1="${use:-}" 'BEGIN {
+    lc = l * u / 100; lps = n * ls; ss = s - s1; ps = p - p1
+    printf "LAMMPS, dt 4e-8 s, one thread: stage 2 (%g-%g ms, from slsdem'"'"'s grains after the layer'"'"'s insertion, no springs): %d steps of %d grains, %.4g particle-steps, %.1f CPU-s (loop %.1f s at %.1f %% CPU), %.3g particle-steps/CPU-s\n", 1e3 * a, 1e3 * e, ls, n, lps, lc, l, u, lps / lc
+    printf "factors, stage 2 (slsdem from %g ms): throughput %.2f x (particle-steps integrated/CPU-s), steps %.2f x fewer, particle-steps %.2f x fewer, end to end %.2f x less CPU time\n", 1e3 * t, (ps / c) / (lps / lc), ls / ss, lps / ps, lc / c
+    if (c1 != "" && lc1 != "") {
+      lcs1 = lc1 * lu1 / 100
+      printf "whole layer (0-%g ms), one core: slsdem %.1f CPU-s, LAMMPS %.1f CPU-s: %.2f x less CPU time (goal: 10)\n", 1e3 * e, c1 + c, lcs1 + lc, (lcs1 + lc) / (c1 + c) } }'
+fi
