@@ -521,9 +521,48 @@ static double dem_propose_dt(void *self, const slsdem_host *host, double t) {
   return sd_dem_stable_dt_for(&m->model, m->rmin, v, m->fraction_collision, m->fraction_rayleigh);
 }
 
+/* The travel bound (displacement x the smallest radius per sub-step) keeps
+ * the shared pair list valid only while it stays below half the list's skin:
+ * two grains closing head-on must not cross the skin between two checks, or a
+ * pair could close unseen. A pipeline that sets run.skin too thin for its
+ * grains is refused, not run wrong. */
+static int check_reach(dem_module *m, const slsdem_host *host, const sd_dem_arrays *a) {
+  if (!SLSDEM_HOST_HAS(host, neighbour_builds))
+    return 0;
+  double skin = 0.0;
+  (void)host->neighbour_builds(host->ctx, &skin);
+  refresh_radii(m, a);
+  double reach = m->displacement * m->rmin_all;
+  if (!isfinite(reach) || reach < 0.5 * skin)
+    return 0;
+  char message[200], detail[200], hint[240];
+  snprintf(message, sizeof message,
+           "the travel per sub-step, displacement %g x the smallest radius %g m = %g m, is not "
+           "below half (%g m) of the neighbour skin run.skin = %g m",
+           m->displacement, m->rmin_all, reach, 0.5 * skin, skin);
+  snprintf(detail, sizeof detail,
+           "two grains closing head-on could cross the skin between two checks of the pair "
+           "list, and a contact would be missed");
+  snprintf(hint, sizeof hint,
+           "set modules.dynamics.dem.displacement to less than %.3g (now %g), or run.skin to "
+           "more than %.3g m (0 takes a tenth of the smallest radius)",
+           0.5 * skin / m->rmin_all, m->displacement, 2.0 * reach);
+  host->report(host->ctx, SLSDEM_ERR_INVALID, message, detail, hint);
+  return SLSDEM_ERR_INVALID;
+}
+
 static int dem_setup(void *self, const slsdem_host *host) {
   dem_module *m = self;
   m->wake_time = host->time(host->ctx);
+  /* refused before the run writes anything; dem_motion checks again, since
+   * the smallest radius (taken when the count changes) rises when the
+   * smallest grains leave through an open side */
+  sd_dem_arrays a;
+  if (bind(m, host, &a) && a.n > 0) {
+    int refused = check_reach(m, host, &a);
+    if (refused)
+      return refused;
+  }
   /* the contact list must reach overlapping pairs only: no extra reach */
   return SLSDEM_OK;
 }
@@ -577,6 +616,9 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   }
   if (a.n == 0)
     return SLSDEM_OK;
+  int refused = check_reach(m, host, &a);
+  if (refused)
+    return refused;
   if (m->model.blade)
     m->model.blade_x = m->blade_start + m->model.blade_v * (step->t - m->wake_time);
   /* within a macro step no other module runs between two sub-steps: the

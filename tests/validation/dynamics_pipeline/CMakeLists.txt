@@ -33,3 +33,23 @@ add_test(NAME validation_dynamics_pipeline_blade
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(validation_dynamics_pipeline_blade
   PROPERTIES LABELS "validation;pipeline" TIMEOUT 300 ENVIRONMENT "${SLSDEM_TEST_ENV}")
+# A skin too thin for the travel per sub-step is refused before anything is written, with
+# the two ways out; the thinnest skin allowed runs.
+set(expect ${PROJECT_SOURCE_DIR}/tests/abi/expect.sh)
+set(refused_out ${CMAKE_CURRENT_BINARY_DIR}/skin_refused.h5)
+add_test(NAME validation_dynamics_pipeline_skin_refused
+  COMMAND sh ${expect} 1
+          "one_layer.yaml:[0-9]+:[0-9]+: error: module dynamics.dem: setup failed"
+          --also "displacement 0.02 x the smallest radius 2.5e-05 m = 5e-07 m, is not below half \\(5e-07 m\\) of the neighbour skin run.skin = 1e-06 m"
+          --also "hint: set modules.dynamics.dem.displacement to less than 0.02 \\(now 0.02\\), or run.skin to more than 1e-06 m"
+          --also "nothing was written" --absent ${refused_out}
+          -- $<TARGET_FILE:slsdem> run ${CMAKE_CURRENT_SOURCE_DIR}/one_layer.yaml
+          --module-path ${SLSDEM_BUILD_MODULE_DIR} --set run.skin=1.0e-6
+          --set outputs.file=${refused_out})
+add_test(NAME validation_dynamics_pipeline_skin_thin
+  COMMAND sh ${expect} 0 "one_layer.yaml: done, t = 2e-05 s"
+          --also "dynamics.dem.steps +[1-9][0-9]* " -- $<TARGET_FILE:slsdem> run
+          ${CMAKE_CURRENT_SOURCE_DIR}/one_layer.yaml --module-path ${SLSDEM_BUILD_MODULE_DIR}
+          --set run.skin=1.25e-6 --set run.end_time=2e-5)
+set_tests_properties(validation_dynamics_pipeline_skin_refused validation_dynamics_pipeline_skin_thin
+  PROPERTIES LABELS "validation;pipeline" TIMEOUT 60 ENVIRONMENT "${SLSDEM_TEST_ENV}")
