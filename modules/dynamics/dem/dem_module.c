@@ -39,6 +39,7 @@ typedef struct dem_module {
   double *rmin;
   double rmin_all;
   slsdem_index rmin_n;
+  slsdem_index reach_checked_n; /* the count check_reach last passed (the skin is fixed) */
   double settle_energy, settle_force_ratio;
   double freeze_depth, freeze_speed; /* depth in diameters, 0: off */
   double freeze_force;               /* and net force / weight below this to freeze */
@@ -312,6 +313,7 @@ static int dem_create(const slsdem_host *host, void **self) {
     return SLSDEM_ERR_NOMEM;
   }
   m->rmin_n = -1;
+  m->reach_checked_n = -1;
   int any_friction = 0, any_rolling = 0;
   for (int32_t k = 0; k < nm; k++) {
     sd_dem_material *t = &m->mat[k];
@@ -533,8 +535,10 @@ static int check_reach(dem_module *m, const slsdem_host *host, const sd_dem_arra
   (void)host->neighbour_builds(host->ctx, &skin);
   refresh_radii(m, a);
   double reach = m->displacement * m->rmin_all;
-  if (!isfinite(reach) || reach < 0.5 * skin)
+  if (!isfinite(reach) || reach < 0.5 * skin) {
+    m->reach_checked_n = (slsdem_index)a->n;
     return 0;
+  }
   char message[200], detail[200], hint[240];
   snprintf(message, sizeof message,
            "the travel per sub-step, displacement %g x the smallest radius %g m = %g m, is not "
@@ -616,9 +620,12 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
   }
   if (a.n == 0)
     return SLSDEM_OK;
-  int refused = check_reach(m, host, &a);
-  if (refused)
-    return refused;
+  /* the smallest radius changes only with the count; the skin not at all */
+  if ((slsdem_index)a.n != m->reach_checked_n) {
+    int refused = check_reach(m, host, &a);
+    if (refused)
+      return refused;
+  }
   if (m->model.blade)
     m->model.blade_x = m->blade_start + m->model.blade_v * (step->t - m->wake_time);
   /* within a macro step no other module runs between two sub-steps: the
