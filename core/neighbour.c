@@ -63,6 +63,9 @@ void sd_neighbour_free(sd_neighbour *nb) {
   free(nb->sgid);
   free(nb->scell);
   free(nb->hash);
+  free(nb->apart);
+  free(nb->apart_lo);
+  free(nb->apart_hi);
   memset(nb, 0, sizeof *nb);
 }
 
@@ -103,26 +106,32 @@ static int grow(void **ptr, size_t *cap, size_t need, size_t elem) {
   return 0;
 }
 
-static int grow_list(sd_pairs *pairs, size_t need) {
-  if (need <= pairs->cap_list)
+/* Room for need keyed pairs in list, gid_lo, gid_hi (capacity *cap). */
+static int grow_keys(slsdem_pair **list, int64_t **gid_lo, int64_t **gid_hi, size_t *cap,
+                     size_t need) {
+  if (need <= *cap)
     return 0;
-  size_t c = pairs->cap_list ? pairs->cap_list : 256;
+  size_t c = *cap ? *cap : 256;
   while (c < need)
     c *= 2;
-  slsdem_pair *l = realloc(pairs->list, c * sizeof *l);
+  slsdem_pair *l = realloc(*list, c * sizeof *l);
   if (!l)
     return SLSDEM_ERR_NOMEM;
-  pairs->list = l;
-  int64_t *a = realloc(pairs->gid_lo, c * sizeof *a);
+  *list = l;
+  int64_t *a = realloc(*gid_lo, c * sizeof *a);
   if (!a)
     return SLSDEM_ERR_NOMEM;
-  pairs->gid_lo = a;
-  int64_t *b = realloc(pairs->gid_hi, c * sizeof *b);
+  *gid_lo = a;
+  int64_t *b = realloc(*gid_hi, c * sizeof *b);
   if (!b)
     return SLSDEM_ERR_NOMEM;
-  pairs->gid_hi = b;
-  pairs->cap_list = c;
+  *gid_hi = b;
+  *cap = c;
   return 0;
+}
+
+static int grow_list(sd_pairs *pairs, size_t need) {
+  return grow_keys(&pairs->list, &pairs->gid_lo, &pairs->gid_hi, &pairs->cap_list, need);
 }
 
 typedef struct views {
@@ -171,15 +180,16 @@ static int check_box(const slsdem_scene *scene, double max_cut, char *why, size_
   return 0;
 }
 
-static void add_key(sd_pairs *pairs, size_t k, size_t i, size_t j, const int64_t *id) {
-  pairs->list[k].i = (slsdem_index)i;
-  pairs->list[k].j = (slsdem_index)j;
+static void add_key(slsdem_pair *list, int64_t *gid_lo, int64_t *gid_hi, size_t k, size_t i,
+                    size_t j, const int64_t *id) {
+  list[k].i = (slsdem_index)i;
+  list[k].j = (slsdem_index)j;
   if (id[i] < id[j]) {
-    pairs->gid_lo[k] = id[i];
-    pairs->gid_hi[k] = id[j];
+    gid_lo[k] = id[i];
+    gid_hi[k] = id[j];
   } else {
-    pairs->gid_lo[k] = id[j];
-    pairs->gid_hi[k] = id[i];
+    gid_lo[k] = id[j];
+    gid_hi[k] = id[i];
   }
 }
 
@@ -207,7 +217,7 @@ int sd_neighbour_brute_force(const sd_particles *p, const slsdem_scene *scene, d
       if (within(dx, dy, dz, v.r[i] + v.r[j] + cutoff_gap)) {
         if ((rc = grow_list(pairs, np + 1)) != 0)
           return rc;
-        add_key(pairs, np++, i, j, v.id);
+        add_key(pairs->list, pairs->gid_lo, pairs->gid_hi, np++, i, j, v.id);
       }
     }
   pairs->set.n = np;
@@ -302,6 +312,11 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
 }
 
 /* Median of up to 1025 evenly strided radii: the typical particle's size. */
+/* Room for need pairs that do not touch, kept apart during the search. */
+static int grow_apart(sd_neighbour *nb, size_t need) {
+  return grow_keys(&nb->apart, &nb->apart_lo, &nb->apart_hi, &nb->apart_cap, need);
+}
+
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -563,7 +578,7 @@ int sd_neighbour_build(sd_neighbour *nb, const sd_particles *p, const slsdem_sce
         goto fail;
       }
   }
-  size_t np = 0;
+  size_t np = 0, n_apart = 0; /* pairs that touch, in the list; pairs that do not, apart */
   for (int64_t cz = 0; cz < nc[2]; cz++)
     for (int64_t cy = 0; cy < nc[1]; cy++)
       for (int64_t cx = 0; cx < nc[0]; cx++) {
@@ -618,11 +633,18 @@ int sd_neighbour_build(sd_neighbour *nb, const sd_particles *p, const slsdem_sce
                   double dz = min_image(nb->sz[t] - zi, nb->length[2], nb->periodic[2]);
                   if (!within(dx, dy, dz, ri + rj + gap))
                     continue;
-                  if (np + 1 > pairs->cap_list && (rc = grow_list(pairs, np + 1)) != 0)
-                    goto fail;
                   /* rows in ascending order: i < j */
                   size_t a = (size_t)nb->srow[s], b = (size_t)nb->srow[t];
-                  add_key(pairs, np++, a < b ? a : b, a < b ? b : a, v.id);
+                  size_t lo = a < b ? a : b, hi = a < b ? b : a;
+                  if (within(dx, dy, dz, ri + rj)) {
+                    if (np + 1 > pairs->cap_list && (rc = grow_list(pairs, np + 1)) != 0)
+                      goto fail;
+                    add_key(pairs->list, pairs->gid_lo, pairs->gid_hi, np++, lo, hi, v.id);
+                  } else {
+                    if (n_apart + 1 > nb->apart_cap && (rc = grow_apart(nb, n_apart + 1)) != 0)
+                      goto fail;
+                    add_key(nb->apart, nb->apart_lo, nb->apart_hi, n_apart++, lo, hi, v.id);
+                  }
                 }
               }
             }
@@ -633,6 +655,21 @@ int sd_neighbour_build(sd_neighbour *nb, const sd_particles *p, const slsdem_sce
     free(ax[a]);
     ax[a] = NULL;
   }
+  /* the pairs that touch first, then the others, each group in the order of
+   * the search: a contact loop tests every listed pair for contact, and with
+   * the two groups apart its test goes the same way for long runs of pairs
+   * and is predicted (on a resting bed, which keeps its contacts between
+   * rebuilds, the thesis bed's contact step took a tenth less time). The
+   * order depends only on the positions of the build; a checkpoint keeps it. */
+  nb->touching = np;
+  if (np + n_apart > pairs->cap_list && (rc = grow_list(pairs, np + n_apart)) != 0)
+    goto fail;
+  if (n_apart > 0) {
+    memcpy(pairs->list + np, nb->apart, n_apart * sizeof *pairs->list);
+    memcpy(pairs->gid_lo + np, nb->apart_lo, n_apart * sizeof *pairs->gid_lo);
+    memcpy(pairs->gid_hi + np, nb->apart_hi, n_apart * sizeof *pairs->gid_hi);
+  }
+  np += n_apart;
   if (need_carry) {
     if ((rc = carry_over(nb, pairs, old_lo, old_hi, n_old, np)) != 0)
       goto fail;

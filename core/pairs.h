@@ -57,6 +57,11 @@ typedef struct sd_neighbour {
   /* carry-over scratch: open-addressing table of the previous keys */
   int64_t *hash;
   size_t hash_cap;
+  /* scratch of the touching-first order: the pairs that do not touch */
+  slsdem_pair *apart;
+  int64_t *apart_lo, *apart_hi;
+  size_t apart_cap;
+  size_t touching; /* pairs of the last build that touched then (listed first) */
   /* 0: cell edge from the median particle's cutoff (default); 1: from the
    * largest cutoff (the textbook choice, kept for comparison) */
   int bin_by_largest;

@@ -130,7 +130,9 @@ typedef struct slsdem_host {
 
   /* --- contacts (shared neighbour list) --- */
   /* Pairs whose surfaces are closer than the requested reach plus the skin.
-   * The list is valid for one hook. */
+   * The list is valid for one hook. The pairs that overlapped at the last
+   * rebuild come first: a contact loop's test then goes the same way for
+   * long runs (a hint for speed; the order is not otherwise promised). */
   const slsdem_pair *(*pairs)(slsdem_host_ctx *ctx, slsdem_index *n);
   /* View of a declared pair field, aligned with pairs(). Values follow the
    * pair of global ids across rebuilds. */

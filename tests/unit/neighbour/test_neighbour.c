@@ -68,6 +68,33 @@ static void check_same_pairs(const sd_particles *p, const sd_pairs *got, const s
   free(b);
 }
 
+/* The list holds the pairs that touch (brute force with no gap) first, then
+ * the others (check_same_pairs: no pair twice, so none of the first group
+ * comes again). */
+static void check_touching_first(const sd_particles *p, const slsdem_scene *sc,
+                                 const sd_neighbour *nb, const sd_pairs *got, const char *what) {
+  sd_pairs touch;
+  memset(&touch, 0, sizeof touch);
+  CHECK(sd_neighbour_brute_force(p, sc, 0.0, &touch) == 0);
+  if (nb->touching != touch.set.n)
+    fprintf(stderr, "%s: %zu pairs listed as touching, brute force %zu\n", what, nb->touching,
+            touch.set.n);
+  CHECK(nb->touching == touch.set.n);
+  CHECK(nb->touching <= got->set.n);
+  sd_pairs head = *got;
+  head.set.n = nb->touching <= got->set.n ? nb->touching : got->set.n;
+  key *a = sorted_keys(&head), *b = sorted_keys(&touch);
+  size_t diff = 0;
+  for (size_t q = 0; q < head.set.n && q < touch.set.n; q++)
+    diff += cmp_key(&a[q], &b[q]) != 0;
+  if (diff)
+    fprintf(stderr, "%s: %zu of the first pairs do not touch\n", what, diff);
+  CHECK(diff == 0);
+  free(a);
+  free(b);
+  sd_pairs_free(&touch);
+}
+
 static sd_field *pos(sd_particles *p) { return sd_particles_field(p, "position"); }
 
 /* n particles, radii log-uniform in [rmin, 10 rmin] plus a few of exactly
@@ -119,7 +146,8 @@ static void compare_case(const slsdem_scene *sc, size_t n, double rmin, double m
   CHECK(rc == 0);
   CHECK(sd_neighbour_brute_force(&p, sc, reach + skin, &ref) == 0);
   check_same_pairs(&p, &got, &ref, what);
-  fprintf(stderr, "%s: %zu particles, %zu pairs\n", what, n, ref.set.n);
+  check_touching_first(&p, sc, &nb, &got, what);
+  fprintf(stderr, "%s: %zu particles, %zu pairs, %zu touching\n", what, n, ref.set.n, nb.touching);
   if (n >= 500)
     CHECK(ref.set.n > n / 10); /* the case really has pairs to find */
   CHECK(sd_neighbour_needs_rebuild(&nb, &p) == 0);
@@ -127,6 +155,7 @@ static void compare_case(const slsdem_scene *sc, size_t n, double rmin, double m
   nb.bin_by_largest = 1;
   CHECK(sd_neighbour_build(&nb, &p, sc, &got) == 0);
   check_same_pairs(&p, &got, &ref, what);
+  check_touching_first(&p, sc, &nb, &got, what);
   sd_pairs_free(&got);
   sd_pairs_free(&ref);
   sd_neighbour_free(&nb);
