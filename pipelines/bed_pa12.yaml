@@ -4,7 +4,7 @@
 # E = 800 MPa, nu = 0.38, rho = 1030 kg/m^3 (materials/pa12.yaml); the
 # thesis's restitution and friction are not stated: 0.5 and 0.5 here.
 # Cost: the contact step follows the collisions (step: adaptive); the pour
-# (0-20 ms) takes ~3.1e5 sub-steps at dt_fraction 0.05, 335-840 CPU-s
+# (0-20 ms) takes ~3.1e5 sub-steps at dt_fraction 0.05, 280-840 CPU-s
 # depending on the machine, several times more at the default 0.01
 # (docs/performance-dynamics.md, "End to end"). For a quick look:
 #   slsdem run pipelines/bed_pa12.yaml --set run.end_time=1.0e-3

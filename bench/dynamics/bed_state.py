@@ -4,7 +4,8 @@ within the skin per grain, and the spread of the grains' speeds. Of a checkpoint
 the net forces) also the grains that dynamics.dem's freezing could take: deep below the
 surface (the highest top of the grains that touch another or the floor, in columns of two
 diameters and their neighbours), slower than 1 mm/s, and with a net force below a fraction of
-their weight.
+their weight; and how often the contact test changes its outcome along the checkpoint's pair
+list, in the list's order.
 usage: bed_state.py FILE.h5 [LX LY [SKIN]]   (x and y periodic with lengths LX, LY; defaults
 2e-3 m, and a skin of a tenth of the smallest radius, as the core's default)"""
 import sys
@@ -23,6 +24,8 @@ with h5py.File(path, "r") as f:
         r = p["radius"][()].ravel()
         force = p["force"][()].T
         t = f.attrs["time"]
+        ids = p["id"][()].ravel()
+        f_pairs = {"pairs": (f["pairs/gid_lo"][()], f["pairs/gid_hi"][()])} if "pairs" in f else {}
     else:  # output: the last frame
         g = f["frames"][sorted(f["frames"].keys())[-1]]
         x = np.stack([g["position_" + c][()] for c in "xyz"], axis=1)
@@ -30,6 +33,7 @@ with h5py.File(path, "r") as f:
         r = g["radius"][()]
         force = None
         t = g.attrs["time"]
+        f_pairs = {}
 skin = float(sys.argv[4]) if len(sys.argv) > 4 else 0.1 * r.min()
 n = len(r)
 contacts = listed = 0
@@ -49,6 +53,22 @@ q = np.quantile(s, [0.5, 0.9, 0.99])
 print("t = %.4g s, %d grains: %.2f contacts and %.2f partners within the skin (%.3g m) per grain; "
       "speed median %.2e, 90 %% %.2e, 99 %% %.2e, max %.2e m/s"
       % (t, n, contacts / n, listed / n, skin, q[0], q[1], q[2], s.max()))
+if force is not None and "pairs" in f_pairs:
+    # the checkpoint's pair list in its order: how often its test for contact changes its
+    # outcome from one listed pair to the next (the core lists the touching pairs first)
+    lo, hi = f_pairs["pairs"]
+    row = np.empty(int(ids.max()) + 1, dtype=np.int64)
+    row[ids] = np.arange(n)
+    i, j = row[lo], row[hi]
+    d = x[j] - x[i]
+    d[:, 0] -= lx * np.round(d[:, 0] / lx)
+    d[:, 1] -= ly * np.round(d[:, 1] / ly)
+    in_contact = (d * d).sum(axis=1) < (r[i] + r[j]) ** 2
+    p_in = in_contact.mean() if len(in_contact) else 0.0
+    print("pair list: %d pairs, %.1f %% in contact; the outcome of the contact test changes %d "
+          "times along the list (%.0f if the pairs came in random order)"
+          % (len(in_contact), 100 * p_in, np.count_nonzero(in_contact[1:] != in_contact[:-1]),
+             2 * p_in * (1 - p_in) * max(len(in_contact) - 1, 0)))
 if force is not None:
     d = 2 * r.min()
     nc = max(1, int(lx / (2 * d))), max(1, int(ly / (2 * d)))
