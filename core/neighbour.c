@@ -311,12 +311,12 @@ int sd_neighbour_needs_rebuild(sd_neighbour *nb, const sd_particles *p) {
   return 0;
 }
 
-/* Median of up to 1025 evenly strided radii: the typical particle's size. */
 /* Room for need pairs that do not touch, kept apart during the search. */
 static int grow_apart(sd_neighbour *nb, size_t need) {
   return grow_keys(&nb->apart, &nb->apart_lo, &nb->apart_hi, &nb->apart_cap, need);
 }
 
+/* Median of up to 1025 evenly strided radii: the typical particle's size. */
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
