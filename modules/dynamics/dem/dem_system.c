@@ -11,6 +11,9 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 /* no fused multiply-adds: the vectorised and scalar contact loops must give
  * the same bits on every instruction set */
@@ -1788,6 +1791,7 @@ typedef struct finish_ctx {
   const rate_ctx *mr;
   double rho_prev, rho, dt_fine;
   double pre_horizon; /* of the walls noted for the next step (next_horizon) */
+  int rows8;          /* plain rows eight at a time (finish8_avx512) */
 } finish_ctx;
 
 /* What a prepared row's walls tell the next step's classes: a wall contact
@@ -1816,6 +1820,297 @@ static inline void rate_prepared(const rate_ctx *mr, size_t i, const double *F, 
   }
 }
 
+#ifdef SD_DEM_DISPATCH
+/* r[0..8) := its transpose, each r[k] eight doubles. */
+__attribute__((target("avx512f,avx512dq"))) static inline void transpose8(__m512d r[8]) {
+  __m512d t[8], u[8];
+  for (int k = 0; k < 4; k++) {
+    t[2 * k] = _mm512_unpacklo_pd(r[2 * k], r[2 * k + 1]);
+    t[2 * k + 1] = _mm512_unpackhi_pd(r[2 * k], r[2 * k + 1]);
+  }
+  /* 128-bit lanes: (0 2 | 0 2) and (1 3 | 1 3) of pairs of the above */
+  for (int k = 0; k < 2; k++)
+    for (int h = 0; h < 2; h++) {
+      u[4 * k + h] = _mm512_shuffle_f64x2(t[4 * k + h], t[4 * k + 2 + h], 0x88);
+      u[4 * k + 2 + h] = _mm512_shuffle_f64x2(t[4 * k + h], t[4 * k + 2 + h], 0xdd);
+    }
+  for (int k = 0; k < 4; k++) {
+    r[k] = _mm512_shuffle_f64x2(u[k], u[4 + k], 0x88);
+    r[4 + k] = _mm512_shuffle_f64x2(u[k], u[4 + k], 0xdd);
+  }
+}
+
+/* fpclass: NaN (quiet, signalling) and both infinities (an immediate) */
+enum { FPCLASS_NONFINITE = 0x99 };
+
+/* Lane k of what finish_rows adds for row i0 + k, in row order (sums_add). */
+typedef struct lanes8 {
+  double ke[8], ke_spin[8], v2[8], drift2[8], gpe[8], fratio[8];
+  __mmask8 bad;
+} lanes8;
+
+/* finish_rows for the eight rows [i0, i0 + 8) (in free flight, frozen or
+ * neither), all of the memo's inertia, in one rate, without a blade: the same operations in
+ * the same order as kick_drift and particle_prepare on each row (no contraction), in vectors, so
+ * the same bits. The sums are added row by row in order. A row that leaves a periodic side is
+ * wrapped by the scalar expression; a row that touches a wall is prepared by the scalar code
+ * (particle_prepare). The profile of a landing bed had the finishing pass at about 480 instructions
+ * per row-step. */
+__attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) void
+finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
+             double half_prev, double h, double dt, int rot, int energies, double g_norm,
+             row_inertia *memo, pass_sums *sum, chunk_sums *out, const int frozen_lanes) {
+  const row_inertia *in = memo;
+  step_stats *pre = &out->pre;
+  const __m512d mi = _mm512_set1_pd(in->m), im = _mm512_set1_pd(in->im),
+                ii = _mm512_set1_pd(in->ii);
+  /* rows in free flight: force m g, no torque, stored at their first step
+   * (mark 1, then 2), spin kept, no packed row (finish_rows) */
+  __mmask8 flying = 0, first = 0;
+  uint8_t *coast = a->coast ? a->coast + i0 : NULL;
+  if (coast) {
+    __m128i c8 = _mm_loadl_epi64((const __m128i *)(const void *)coast);
+    flying = (__mmask8)~_mm_movemask_epi8(_mm_cmpeq_epi8(c8, _mm_setzero_si128()));
+    first = (__mmask8)_mm_movemask_epi8(_mm_cmpeq_epi8(c8, _mm_set1_epi8(1)));
+  }
+  /* frozen rows (not in free flight): force stored, motion zero, position
+   * kept, only their potential energy summed */
+  __mmask8 still = 0;
+  if (frozen_lanes) {
+    __m256i z8 = _mm256_loadu_si256((const __m256i *)(const void *)(a->frozen + i0));
+    still = (__mmask8)~_mm256_movemask_ps(
+        _mm256_castsi256_ps(_mm256_cmpeq_epi32(z8, _mm256_setzero_si256())));
+  }
+  still &= (__mmask8)~flying;
+  __m512d fr[8];
+  for (int k = 0; k < 8; k++)
+    fr[k] = _mm512_loadu_pd(F + FK * (i0 + (size_t)k));
+  transpose8(fr); /* fr[c]: component c of the eight new forces and torques */
+  for (int c = 0; c < 3; c++) {
+    fr[c] = _mm512_mask_blend_pd(flying, fr[c], _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[c])));
+    fr[3 + c] = _mm512_mask_blend_pd(flying, fr[3 + c], _mm512_setzero_pd());
+  }
+  double *vel[3] = {a->vx + i0, a->vy + i0, a->vz + i0};
+  double *pos[3] = {a->x + i0, a->y + i0, a->z + i0};
+  double *frc[3] = {a->fx + i0, a->fy + i0, a->fz + i0};
+  lanes8 L;
+  const __mmask8 store = (__mmask8)(~flying | first);
+  for (int c = 0; c < 3; c++)
+    _mm512_mask_storeu_pd(frc[c], store, fr[c]);
+  if (rot) {
+    _mm512_mask_storeu_pd(a->tx + i0, store, fr[3]);
+    _mm512_mask_storeu_pd(a->ty + i0, store, fr[4]);
+    _mm512_mask_storeu_pd(a->tz + i0, store, fr[5]);
+  }
+  if (g_norm > 0.0 && !a->no_balance) {
+    __m512d f2 =
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(fr[0], fr[0]), _mm512_mul_pd(fr[1], fr[1])),
+                      _mm512_mul_pd(fr[2], fr[2]));
+    __m512d q = _mm512_div_pd(_mm512_mul_pd(_mm512_sqrt_pd(f2), im), _mm512_set1_pd(g_norm));
+    __m512d one = _mm512_set1_pd(1.0);
+    _mm512_storeu_pd(L.fratio,
+                     _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, one, _CMP_LT_OQ), one, q));
+  } else
+    _mm512_storeu_pd(L.fratio, _mm512_setzero_pd());
+  const __m512d hp = _mm512_set1_pd(half_prev), hh = _mm512_set1_pd(h), dtv = _mm512_set1_pd(dt);
+  __m512d v[3], p[3];
+  for (int c = 0; c < 3; c++)
+    v[c] = _mm512_add_pd(_mm512_loadu_pd(vel[c]), _mm512_mul_pd(_mm512_mul_pd(hp, fr[c]), im));
+  __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(v[0], v[0]), _mm512_mul_pd(v[1], v[1])),
+                             _mm512_mul_pd(v[2], v[2]));
+  _mm512_storeu_pd(L.ke, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), mi), v2));
+  _mm512_storeu_pd(L.v2, v2);
+  for (int c = 0; c < 3; c++)
+    p[c] = _mm512_loadu_pd(pos[c]);
+  if (energies) {
+    __m512d g = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(m->gravity[0]), p[0]),
+                                            _mm512_mul_pd(_mm512_set1_pd(m->gravity[1]), p[1])),
+                              _mm512_mul_pd(_mm512_set1_pd(m->gravity[2]), p[2]));
+    _mm512_storeu_pd(L.gpe, _mm512_mul_pd(_mm512_set1_pd(-in->m), g));
+  } else
+    _mm512_storeu_pd(L.gpe, _mm512_setzero_pd());
+  for (int c = 0; c < 3; c++) {
+    v[c] = _mm512_add_pd(v[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[c]), im));
+    if (frozen_lanes)
+      v[c] = _mm512_mask_blend_pd(still, v[c], _mm512_setzero_pd());
+    _mm512_storeu_pd(vel[c], v[c]);
+  }
+  _mm512_storeu_pd(
+      L.drift2, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(v[0], v[0]), _mm512_mul_pd(v[1], v[1])),
+                              _mm512_mul_pd(v[2], v[2])));
+  __mmask8 wrap = 0;
+  for (int c = 0; c < 3; c++) {
+    p[c] = frozen_lanes ? _mm512_mask_add_pd(p[c], (__mmask8)~still, p[c], _mm512_mul_pd(dtv, v[c]))
+                        : _mm512_add_pd(p[c], _mm512_mul_pd(dtv, v[c]));
+    if (m->periodic[c])
+      wrap |= _mm512_cmp_pd_mask(p[c], _mm512_set1_pd(m->lo[c]), _CMP_LT_OQ) |
+              _mm512_cmp_pd_mask(p[c], _mm512_set1_pd(m->hi[c]), _CMP_GE_OQ);
+    _mm512_storeu_pd(pos[c], p[c]);
+  }
+  L.bad =
+      _mm512_fpclass_pd_mask(v2, FPCLASS_NONFINITE) |
+      _mm512_fpclass_pd_mask(_mm512_add_pd(_mm512_add_pd(fr[0], fr[1]), fr[2]), FPCLASS_NONFINITE);
+  __m512d r = _mm512_loadu_pd(a->r + i0);
+  __m512d w[3] = {_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()};
+  if (rot) {
+    double *spin[3] = {a->wx + i0, a->wy + i0, a->wz + i0};
+    __m512d w0[3];
+    for (int c = 0; c < 3; c++) {
+      w0[c] = _mm512_loadu_pd(spin[c]);
+      w[c] = _mm512_mask_blend_pd(
+          flying, _mm512_add_pd(w0[c], _mm512_mul_pd(_mm512_mul_pd(hp, fr[3 + c]), ii)), w0[c]);
+    }
+    __m512d w2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w[0], w[0]), _mm512_mul_pd(w[1], w[1])),
+                               _mm512_mul_pd(w[2], w[2]));
+    __m512d lever = _mm512_mul_pd(
+        _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), mi), _mm512_set1_pd(0.4)),
+                      r),
+        r);
+    _mm512_storeu_pd(L.ke_spin, _mm512_mul_pd(lever, w2));
+    for (int c = 0; c < 3; c++) {
+      w[c] = _mm512_add_pd(w[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[3 + c]), ii));
+      if (frozen_lanes)
+        w[c] = _mm512_mask_blend_pd(still, w[c], _mm512_setzero_pd());
+      _mm512_mask_storeu_pd(spin[c], (__mmask8)~flying, w[c]);
+    }
+  } else
+    _mm512_storeu_pd(L.ke_spin, _mm512_setzero_pd());
+  for (int k = 0; k < 8; k++) { /* sums_add, row by row */
+    if (frozen_lanes && (still >> k & 1u)) {
+      if (energies)
+        sum->gpe += L.gpe[k]; /* -= m (g . x), as finish_rows: the same bits */
+      continue;
+    }
+    row_sums rs = {L.ke[k],     L.ke_spin[k],          L.v2[k], L.drift2[k], L.gpe[k],
+                   L.fratio[k], (int)(L.bad >> k & 1u)};
+    sums_add(sum, rs);
+  }
+  /* the next step's rows (particle_prepare, row_prepare); a row off a
+   * periodic side is wrapped by the scalar code first */
+  for (int k = 0; k < 8; k++)
+    if (wrap >> k & 1u)
+      for (int c = 0; c < 3; c++) {
+        double x = pos[c][k];
+        if (m->periodic[c] && (x < m->lo[c] || x >= m->hi[c])) {
+          x -= m->length[c] * floor((x - m->lo[c]) / m->length[c]);
+          if (x >= m->hi[c])
+            x = m->lo[c];
+          pos[c][k] = x;
+        }
+      }
+  if (wrap)
+    for (int c = 0; c < 3; c++)
+      p[c] = _mm512_loadu_pd(pos[c]);
+  __m512d vp[6];
+  for (int c = 0; c < 3; c++) {
+    vp[c] = _mm512_add_pd(v[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[c]), im));
+    vp[3 + c] = rot ? _mm512_add_pd(w[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[3 + c]), ii))
+                    : _mm512_setzero_pd();
+  }
+  /* walls: a row that touches one is prepared by the scalar code; the
+   * others' approach is noted where it can count (a superset of the rows
+   * note_wall_approach keeps: approach_v only grows) */
+  __mmask8 touch = 0;
+  __mmask8 note[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+  double overlap[3][2][8], speed[3][8]; /* of the rows to note */
+  for (int ax = 0; ax < 3; ax++) {
+    if (!m->wall[ax])
+      continue;
+    __m512d gap[2] = {_mm512_sub_pd(r, _mm512_sub_pd(p[ax], _mm512_set1_pd(m->lo[ax]))),
+                      _mm512_sub_pd(r, _mm512_sub_pd(_mm512_set1_pd(m->hi[ax]), p[ax]))};
+    _mm512_storeu_pd(speed[ax], vp[ax]);
+    for (int side = 0; side < 2; side++) {
+      __m512d delta = gap[side];
+      _mm512_storeu_pd(overlap[ax][side], delta);
+      __m512d towards = side == 0 ? _mm512_sub_pd(_mm512_setzero_pd(), vp[ax]) : vp[ax];
+      touch |= _mm512_cmp_pd_mask(delta, _mm512_setzero_pd(), _CMP_GT_OQ);
+      __mmask8 closing = _mm512_cmp_pd_mask(towards, _mm512_setzero_pd(), _CMP_GT_OQ);
+      __mmask8 faster = _mm512_cmp_pd_mask(towards, _mm512_set1_pd(pre->approach_v), _CMP_GT_OQ);
+      __m512d reach = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(pre->horizon), towards),
+                                    _mm512_set1_pd(1.0 + 1e-9));
+      __mmask8 far =
+          _mm512_cmp_pd_mask(_mm512_sub_pd(_mm512_setzero_pd(), delta), reach, _CMP_GT_OQ);
+      note[ax][side] = closing & (faster | (__mmask8)~far);
+    }
+  }
+  __m512d t0[8] = {p[0],
+                   p[1],
+                   p[2],
+                   r,
+                   mi,
+                   _mm512_cvtepi32_pd(_mm256_loadu_si256((const void *)(a->mat + i0))),
+                   frozen_lanes
+                       ? _mm512_mask_blend_pd(still, _mm512_setzero_pd(), _mm512_set1_pd(1.0))
+                       : _mm512_setzero_pd(),
+                   _mm512_setzero_pd()};
+  __m512d t1[8] = {
+      vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], _mm512_setzero_pd(), _mm512_setzero_pd()};
+  __m512d tf[8] = {_mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[0])),
+                   _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[1])),
+                   _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[2])),
+                   _mm512_setzero_pd(),
+                   _mm512_setzero_pd(),
+                   _mm512_setzero_pd(),
+                   _mm512_setzero_pd(),
+                   _mm512_setzero_pd()};
+  transpose8(t0);
+  transpose8(t1);
+  transpose8(tf);
+  for (int k = 0; k < 8; k++) {
+    if (flying >> k & 1u)
+      continue;
+    double *pk = P + PK * (i0 + (size_t)k), *fk = F + FK * (i0 + (size_t)k);
+    _mm512_mask_storeu_pd(pk, 0x7f, t0[k]);
+    _mm512_mask_storeu_pd(pk + PK_VP, 0x3f, t1[k]);
+    _mm512_mask_storeu_pd(fk, 0x3f, tf[k]);
+  }
+  out->coasting += (size_t)__builtin_popcount((unsigned)flying);
+  out->moving += 8 - (size_t)__builtin_popcount((unsigned)still);
+  for (int k = 0; k < 8; k++) {
+    size_t i = i0 + (size_t)k;
+    if (first >> k & 1u)
+      coast[k] = 2;
+    if (touch >> k & 1u) {    /* the whole row anew, its walls noted there */
+      if (flying >> k & 1u) { /* on a wall after all: the next step takes it in full */
+        coast[k] = 0;
+        out->pre_breaks++;
+      }
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, pre, memo);
+      continue;
+    }
+    for (int ax = 0; ax < 3; ax++)
+      for (int side = 0; side < 2; side++)
+        if (m->wall[ax] && (note[ax][side] >> k & 1u))
+          note_wall_approach(pre, overlap[ax][side][k], side == 0 ? -speed[ax][k] : speed[ax][k]);
+  }
+}
+
+/* finish8_body, specialised: with frozen rows among the eight, or none. */
+__attribute__((target("avx512f,avx512dq"))) static void
+finish8_avx512(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
+               double half_prev, double h, double dt, int rot, int energies, double g_norm,
+               row_inertia *memo, pass_sums *sum, chunk_sums *out) {
+  int any_frozen = 0;
+  if (a->frozen) {
+    __m256i z8 = _mm256_loadu_si256((const __m256i *)(const void *)(a->frozen + i0));
+    any_frozen = !_mm256_testz_si256(z8, z8);
+  }
+  if (any_frozen)
+    finish8_body(m, a, i0, P, F, half_prev, h, dt, rot, energies, g_norm, memo, sum, out, 1);
+  else
+    finish8_body(m, a, i0, P, F, half_prev, h, dt, rot, energies, g_norm, memo, sum, out, 0);
+}
+
+/* Whether rows [i, i + 8) can take finish8_avx512: all of the memo's
+ * radius and material. */
+static inline int plain8(const sd_dem_arrays *a, size_t i, const row_inertia *memo) {
+  int ok = 1;
+  for (int k = 0; k < 8; k++)
+    ok &= (a->r[i + (size_t)k] == memo->r) & (a->mat[i + (size_t)k] == memo->mat);
+  return ok;
+}
+#endif
+
 /* Pass 3 over rows [r0, r1): completes v_n from the new forces, takes the
  * energies, kicks and drifts, and prepares the next step's rows (their
  * half_prev is this step's dt / 2). Touches only these rows. */
@@ -1832,6 +2127,13 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
   row_inertia memo;
   row_inertia_init(&memo);
   for (size_t i = r0; i < r1; i++) {
+#ifdef SD_DEM_DISPATCH
+    if (fc->rows8 && i + 8 <= r1 && plain8(a, i, &memo)) {
+      finish8_avx512(m, a, i, P, F, half_prev, h, dt, rot, energies, g_norm, &memo, sum, out);
+      i += 7;
+      continue;
+    }
+#endif
     const row_inertia *in = inertia_of(m, &memo, a->r[i], a->mat[i]);
     if (coast && coast[i]) {
       /* free flight: the force is m g and nothing else, computed as the full
@@ -2121,8 +2423,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     s->cap_chunks = n_chunks;
   }
   chunk_sums *chunks = s->chunks;
-  const finish_ctx fc = {m,      a,    P,   F,   half_prev, 0.5 * dt,           dt, rot, energies,
-                         g_norm, NULL, 1.0, 1.0, dt,        next_horizon(m, dt)};
+  int rows8 = 0;
+#ifdef SD_DEM_DISPATCH
+  rows8 = contact_block_select(m) == contact_block_avx512 && !m->blade;
+#endif
+  const finish_ctx fc = {
+      m,    a,   P,   F,  half_prev,           0.5 * dt, dt, rot, energies, g_norm,
+      NULL, 1.0, 1.0, dt, next_horizon(m, dt), rows8};
   if (owner_mode) {
     sd_dem_owned *o = &s->owned;
     const int hist_on = a->hx != NULL;
@@ -2423,8 +2730,8 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
    * their first sub-step, prepare the coarse rows' next step */
   const double g_norm = sqrt(m->gravity[0] * m->gravity[0] + m->gravity[1] * m->gravity[1] +
                              m->gravity[2] * m->gravity[2]);
-  const finish_ctx fc = {m,        a,      P,   F,        half_prev, 0.5 * dt, dt,      rot,
-                         energies, g_norm, &mr, rho_prev, 1.0 / R,   h,        INFINITY};
+  const finish_ctx fc = {m,        a,      P,   F,        half_prev, 0.5 * dt, dt,       rot,
+                         energies, g_norm, &mr, rho_prev, 1.0 / R,   h,        INFINITY, 0};
   chunk_sums all;
   finish_rows(&fc, 0, n, &all);
   pass_sums sum = all.sum;
