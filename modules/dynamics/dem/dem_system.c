@@ -2126,12 +2126,18 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
   pass_sums *sum = &out->sum;
   row_inertia memo;
   row_inertia_init(&memo);
+  /* rows before this one go one at a time: the eight after a failed test of
+   * plain8 (a polydisperse bed would otherwise test every row) */
+  size_t single_until = r0;
   for (size_t i = r0; i < r1; i++) {
 #ifdef SD_DEM_DISPATCH
-    if (fc->rows8 && i + 8 <= r1 && plain8(a, i, &memo)) {
-      finish8_avx512(m, a, i, P, F, half_prev, h, dt, rot, energies, g_norm, &memo, sum, out);
-      i += 7;
-      continue;
+    if (fc->rows8 && i >= single_until && i + 8 <= r1) {
+      if (plain8(a, i, &memo)) {
+        finish8_avx512(m, a, i, P, F, half_prev, h, dt, rot, energies, g_norm, &memo, sum, out);
+        i += 7;
+        continue;
+      }
+      single_until = i + 8;
     }
 #endif
     const row_inertia *in = inertia_of(m, &memo, a->r[i], a->mat[i]);
