@@ -1850,12 +1850,14 @@ typedef struct lanes8 {
 } lanes8;
 
 /* finish_rows for the eight rows [i0, i0 + 8) (in free flight, frozen or
- * neither), all of the memo's inertia, in one rate, without a blade: the same operations in
- * the same order as kick_drift and particle_prepare on each row (no contraction), in vectors, so
- * the same bits. The sums are added row by row in order. A row that leaves a periodic side is
- * wrapped by the scalar expression; a row that touches a wall is prepared by the scalar code
- * (particle_prepare). The profile of a landing bed had the finishing pass at about 480 instructions
- * per row-step. */
+ * neither), all of the memo's inertia, in one rate, without a blade: the
+ * same operations in the same order as kick_drift and particle_prepare on
+ * each row (no contraction), in vectors, so the same bits. The sums are
+ * added row by row in order. A row that leaves a periodic side is wrapped
+ * by the scalar expression; a row that touches a wall is prepared by the
+ * scalar code (particle_prepare). Why: the scalar pass took about 480
+ * instructions per row-step in a landing bed, and it was bound by their
+ * count (module README, "Particle passes"). */
 __attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) void
 finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
              double half_prev, double h, double dt, int rot, int energies, double g_norm,
