@@ -2342,7 +2342,10 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
    * rows, visiting their pairs in list order (owner mode, with pass 3), or
    * fill per-pair slots and sum them in the same order) */
   double pair_e = 0.0;
-  const contact_block_fn block_fn = blocked ? contact_block_select(m) : NULL;
+  /* the instruction set chosen once: it selects the contact kernel and
+   * whether the finishing pass goes eight rows at a time */
+  const contact_block_fn kernel = contact_block_select(m);
+  const contact_block_fn block_fn = blocked ? kernel : NULL;
   if (owner_mode) {
     /* with pass 3, below */
   } else if (par_pairs) {
@@ -2433,7 +2436,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   chunk_sums *chunks = s->chunks;
   int rows8 = 0;
 #ifdef SD_DEM_DISPATCH
-  rows8 = contact_block_select(m) == contact_block_avx512 && !m->blade;
+  rows8 = kernel == contact_block_avx512 && !m->blade;
 #endif
   const finish_ctx fc = {
       m,    a,   P,   F,  half_prev,           0.5 * dt, dt, rot, energies, g_norm,
