@@ -1168,6 +1168,16 @@ static void block_flush(const sd_dem_model *m, contact_block *b, contact_block_f
   b->n = 0;
 }
 
+/* Row k of a block: the pair's contact constants. */
+static inline void block_consts(contact_block *b, int k, const contact_consts *c) {
+  b->kn[k] = c->kn;
+  b->cn[k] = c->cn;
+  b->kt[k] = c->kt;
+  b->ct[k] = c->ct;
+  b->mu[k] = c->mu;
+  b->ms[k] = c->m_star;
+}
+
 /* Row k of a block: relative velocity, and the spins of both (rot). */
 static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3][CB], int k,
                                  const double *vi, const double *vj, int rot) {
@@ -1292,12 +1302,7 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     b->d2[k] = d2;
     b->ri[k] = ri;
     b->rj[k] = rj;
-    b->kn[k] = memo.k.kn;
-    b->cn[k] = memo.k.cn;
-    b->kt[k] = memo.k.kt;
-    b->ct[k] = memo.k.ct;
-    b->mu[k] = memo.k.mu;
-    b->ms[k] = memo.k.m_star;
+    block_consts(b, k, &memo.k);
     gather_motion(b->v, b->wi, b->wj, k, pi + PK_VP, pj + PK_VP, rot);
     if (hist_on) {
       b->hx[k] = a->hx[q];
@@ -2111,6 +2116,318 @@ static inline int plain8(const sd_dem_arrays *a, size_t i, const row_inertia *me
     ok &= (a->r[i + (size_t)k] == memo->r) & (a->mat[i + (size_t)k] == memo->mat);
   return ok;
 }
+
+/* The minimum image of eight separations along one axis: slsdem_min_image
+ * in lanes (the two tests on the separation before either correction). */
+__attribute__((target("avx512f,avx512dq"))) static inline __m512d
+min_image8(__m512d d, double length, int periodic) {
+  if (!periodic)
+    return d;
+  const __m512d l = _mm512_set1_pd(length);
+  __mmask8 above = _mm512_cmp_pd_mask(d, _mm512_set1_pd(0.5 * length), _CMP_GT_OQ);
+  __mmask8 below = _mm512_cmp_pd_mask(d, _mm512_set1_pd(-0.5 * length), _CMP_LT_OQ);
+  d = _mm512_mask_sub_pd(d, above, d, l);
+  return _mm512_mask_add_pd(d, below, d, l);
+}
+
+/* block_flush for a block of one thread's pairs summed into F (sink->F, no
+ * rates, both sides): the kernel, then each contact's force and torques
+ * added into its two rows in block order, as add_on_i and add_on_j do. The
+ * rows are added as vectors (the unused lanes add -0.0, which leaves every
+ * value as it is), and a run of contacts on one row i is summed in a
+ * register: the same additions in the same order. */
+__attribute__((target("avx512f,avx512dq"))) static void
+block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
+             double dt_hist, pair_sink *sink, step_stats *st) {
+  const int n = b->n;
+  if (n == 0)
+    return;
+  contact_block_avx512(b, m->clamp, rot, hist_on, dt_hist);
+  if (hist_on)
+    for (int k = 0; k < n; k++) {
+      size_t q = b->q[k];
+      a->hx[q] = b->hx[k];
+      a->hy[q] = b->hy[k];
+      a->hz[q] = b->hz[k];
+    }
+  double *F = sink->F;
+  const __m512d neg0 = _mm512_set1_pd(-0.0);
+  __m512d v_eq2 = _mm512_set1_pd(st->v_eq2), max_ov = _mm512_set1_pd(st->max_ov);
+  __m512d acc = neg0;
+  size_t row = SIZE_MAX; /* the row summed in acc */
+  double energy = sink->energy;
+  for (int k0 = 0; k0 < n; k0 += 8) {
+    const int cnt = n - k0 < 8 ? n - k0 : 8;
+    const __mmask8 live = (__mmask8)(cnt == 8 ? 0xff : (1u << cnt) - 1u);
+    /* the largest speed and overlap: a maximum, the same in any order */
+    __m512d w = _mm512_loadu_pd(b->veq2 + k0), o = _mm512_loadu_pd(b->ov + k0);
+    v_eq2 = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(live, w, v_eq2, _CMP_GT_OQ), v_eq2, w);
+    max_ov = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(live, o, max_ov, _CMP_GT_OQ), max_ov, o);
+    /* ri[l]: what contact k0 + l adds to its row i, rj[l] to its row j
+     * (the block's lanes past n are read, not used) */
+    __m512d ri[8], rj[8];
+    for (int c = 0; c < 3; c++) {
+      const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
+      ri[c] = _mm512_loadu_pd(f + k0);
+      rj[c] = _mm512_xor_pd(ri[c], neg0); /* fj -= f is fj += -f */
+    }
+    for (int c = 3; c < 8; c++)
+      ri[c] = rj[c] = neg0;
+    if (rot) {
+      ri[3] = _mm512_loadu_pd(b->tix + k0);
+      ri[4] = _mm512_loadu_pd(b->tiy + k0);
+      ri[5] = _mm512_loadu_pd(b->tiz + k0);
+      rj[3] = _mm512_loadu_pd(b->tjx + k0);
+      rj[4] = _mm512_loadu_pd(b->tjy + k0);
+      rj[5] = _mm512_loadu_pd(b->tjz + k0);
+    }
+    transpose8(ri);
+    transpose8(rj);
+    for (int l = 0; l < cnt; l++) {
+      const int k = k0 + l;
+      size_t i = b->i[k], j = b->j[k];
+      if (i != row) {
+        if (row != SIZE_MAX)
+          _mm512_store_pd(F + FK * row, acc);
+        row = i;
+        acc = _mm512_load_pd(F + FK * row);
+      }
+      acc = _mm512_add_pd(acc, ri[l]);
+      energy += b->e[k];
+      double *fj = F + FK * j; /* j != i: never the row in acc */
+      _mm512_store_pd(fj, _mm512_add_pd(_mm512_load_pd(fj), rj[l]));
+    }
+  }
+  _mm512_store_pd(F + FK * row, acc);
+  sink->energy = energy;
+  double lanes_v[8], lanes_o[8];
+  _mm512_storeu_pd(lanes_v, v_eq2);
+  _mm512_storeu_pd(lanes_o, max_ov);
+  for (int l = 0; l < 8; l++) {
+    if (lanes_v[l] > st->v_eq2)
+      st->v_eq2 = lanes_v[l];
+    if (lanes_o[l] > st->max_ov)
+      st->max_ov = lanes_o[l];
+  }
+  st->contacts += n;
+  b->n = 0;
+}
+
+/* Stores lanes `keep` of v, in lane order, at p (eight doubles written). */
+__attribute__((target("avx512f,avx512dq"))) static inline void
+compress_store8(double *p, __mmask8 keep, __m512d v) {
+  _mm512_storeu_pd(p, _mm512_maskz_compress_pd(keep, v));
+}
+
+/* An all-zero packed row: what a skipped lane reads (no contact, no approach) */
+static const _Alignas(64) double zero_row[PK];
+
+/* hertz_pairs for pairs [q0, q1) of the list of one thread summed into F
+ * (sink->F, no rates, no ghosts, no owner list): eight listed pairs at a
+ * time. Their rows are read as the rows of an 8 x 8 block and transposed;
+ * separation, contact test, spring release and the test of the approach
+ * notes are computed in lanes with the scalar code's operations in its
+ * order; the contacts are compressed into the block. A pair passing the
+ * vector test of note_approach (taken with the notes as they were before
+ * the eight, so a superset: the notes only tighten) is noted by the scalar
+ * code; the notes are minima and maxima, the same in any order. The
+ * constants of a pair of another radius or material are taken by
+ * memo_consts. Why: the scalar loop was bound by its instruction count, as
+ * the finishing pass was (module README, "Particle passes"). */
+__attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) size_t
+hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0, size_t q1,
+                  double dt_hist, contact_block *b, pair_sink *sink, step_stats *st, const int rot,
+                  const int hist_on) {
+  size_t skipped = 0;
+  const uint8_t *coast = a->coast;
+  const int32_t *frozen = a->frozen;
+  pair_memo memo;
+  memo_init(&memo);
+  b->n = 0;
+  const double margin = 1.0 + 1e-9; /* note_approach's */
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  for (size_t e = q0; e < q1; e += 8) {
+    const int cnt = q1 - e < 8 ? (int)(q1 - e) : 8;
+    const __mmask8 live = (__mmask8)(cnt == 8 ? 0xff : (1u << cnt) - 1u);
+    const double *pi[8], *pj[8];
+    uint64_t ii[8], jj[8];
+    unsigned skip = 0;
+    for (int l = 0; l < 8; l++) {
+      pi[l] = pj[l] = zero_row;
+      ii[l] = jj[l] = 0;
+      if (l >= cnt)
+        continue;
+      size_t i = (size_t)a->pairs[e + (size_t)l].i, j = (size_t)a->pairs[e + (size_t)l].j;
+      if (e + (size_t)l + PREFETCH_AHEAD < q1) { /* both lines of the row */
+        const double *pa = P + PK * (size_t)a->pairs[e + (size_t)l + PREFETCH_AHEAD].j;
+        __builtin_prefetch(pa);
+        __builtin_prefetch(pa + 8);
+      }
+      /* coasting: apart and not closing; both frozen: skipped, rows not read */
+      if ((coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j])) {
+        skip |= 1u << l;
+        continue;
+      }
+      pi[l] = P + PK * i;
+      pj[l] = P + PK * j;
+      ii[l] = i;
+      jj[l] = j;
+    }
+    skipped += (size_t)__builtin_popcount(skip);
+    const __mmask8 act = (__mmask8)(live & ~skip);
+    if (!act)
+      continue;
+    /* xi[c], xj[c]: x, y, z, r, mass, material of the eight rows i, j */
+    __m512d xi[8], xj[8];
+    for (int l = 0; l < 8; l++) {
+      xi[l] = _mm512_load_pd(pi[l]);
+      xj[l] = _mm512_load_pd(pj[l]);
+    }
+    transpose8(xi);
+    transpose8(xj);
+    const __m512d dx = min_image8(_mm512_sub_pd(xj[0], xi[0]), m->length[0], m->periodic[0]);
+    const __m512d dy = min_image8(_mm512_sub_pd(xj[1], xi[1]), m->length[1], m->periodic[1]);
+    const __m512d dz = min_image8(_mm512_sub_pd(xj[2], xi[2]), m->length[2], m->periodic[2]);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m512d rs = _mm512_add_pd(xi[3], xj[3]);
+    const __m512d rs2 = _mm512_mul_pd(rs, rs);
+    /* in contact: !(d2 >= rs^2) and d2 != 0, as the scalar test */
+    const __mmask8 touch = (__mmask8)(act & _mm512_cmp_pd_mask(d2, rs2, _CMP_NGE_UQ) &
+                                      _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ));
+    const __mmask8 apart = (__mmask8)(act & ~touch);
+    /* vi[c], vj[c]: predicted velocity (3) and spin (3) */
+    __m512d vi[8], vj[8];
+    for (int l = 0; l < 8; l++) {
+      vi[l] = _mm512_load_pd(pi[l] + PK_VP);
+      vj[l] = _mm512_load_pd(pj[l] + PK_VP);
+    }
+    transpose8(vi);
+    transpose8(vj);
+    const __m512d rvx = _mm512_sub_pd(vi[0], vj[0]), rvy = _mm512_sub_pd(vi[1], vj[1]),
+                  rvz = _mm512_sub_pd(vi[2], vj[2]);
+    if (apart) {
+      const __mmask8 lost = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, rs2, _CMP_GE_OQ));
+      if (hist_on && lost) { /* contact lost: spring released */
+        _mm512_mask_storeu_pd(a->hx + e, lost, zero);
+        _mm512_mask_storeu_pd(a->hy + e, lost, zero);
+        _mm512_mask_storeu_pd(a->hz + e, lost, zero);
+      }
+      const __mmask8 away = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, zero, _CMP_GT_OQ));
+      if (away) {
+        const __m512d dot = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(dx, rvx), _mm512_mul_pd(dy, rvy)), _mm512_mul_pd(dz, rvz));
+        const __m512d av = _mm512_set1_pd(st->approach_v);
+        const __mmask8 speed =
+            _mm512_cmp_pd_mask(_mm512_mul_pd(_mm512_mul_pd(dot, dot), _mm512_set1_pd(margin)),
+                               _mm512_mul_pd(_mm512_mul_pd(av, av), d2), _CMP_GT_OQ);
+        const __m512d reach = _mm512_mul_pd(
+            _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), dot), _mm512_set1_pd(st->horizon)),
+            _mm512_set1_pd(margin));
+        const __mmask8 near = _mm512_cmp_pd_mask(_mm512_sub_pd(d2, rs2), reach, _CMP_NGE_UQ);
+        unsigned note =
+            (unsigned)(away & _mm512_cmp_pd_mask(dot, zero, _CMP_GT_OQ) & (speed | near));
+        if (note) {
+          double ldx[8], ldy[8], ldz[8], ld2[8], lrs[8];
+          _mm512_storeu_pd(ldx, dx);
+          _mm512_storeu_pd(ldy, dy);
+          _mm512_storeu_pd(ldz, dz);
+          _mm512_storeu_pd(ld2, d2);
+          _mm512_storeu_pd(lrs, rs);
+          for (; note; note &= note - 1u) {
+            int l = __builtin_ctz(note);
+            note_approach(st, ldx[l], ldy[l], ldz[l], ld2[l], lrs[l], pi[l] + PK_VP, pj[l] + PK_VP);
+          }
+        }
+      }
+    }
+    if (!touch)
+      continue;
+    if (b->n > CB - 8)
+      block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st);
+    const int k = b->n, added = __builtin_popcount(touch);
+    _mm512_storeu_si512(b->q + k,
+                        _mm512_maskz_compress_epi64(
+                            touch, _mm512_add_epi64(_mm512_set1_epi64((long long)e), lane)));
+    _mm512_storeu_si512(b->i + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(ii)));
+    _mm512_storeu_si512(b->j + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(jj)));
+    memset(b->side + k, 3, 8);
+    memset(b->rate + k, 0, 8);
+    compress_store8(b->dx + k, touch, dx);
+    compress_store8(b->dy + k, touch, dy);
+    compress_store8(b->dz + k, touch, dz);
+    compress_store8(b->d2 + k, touch, d2);
+    compress_store8(b->ri + k, touch, xi[3]);
+    compress_store8(b->rj + k, touch, xj[3]);
+    /* the constants: the memo's for all (a monodisperse bed), else pair by pair */
+    const __mmask8 same = _mm512_cmp_pd_mask(xi[3], _mm512_set1_pd(memo.ri), _CMP_EQ_OQ) &
+                          _mm512_cmp_pd_mask(xj[3], _mm512_set1_pd(memo.rj), _CMP_EQ_OQ) &
+                          _mm512_cmp_pd_mask(xi[5], _mm512_set1_pd((double)memo.mi), _CMP_EQ_OQ) &
+                          _mm512_cmp_pd_mask(xj[5], _mm512_set1_pd((double)memo.mj), _CMP_EQ_OQ);
+    if ((same & touch) == touch) {
+      _mm512_storeu_pd(b->kn + k, _mm512_set1_pd(memo.k.kn));
+      _mm512_storeu_pd(b->cn + k, _mm512_set1_pd(memo.k.cn));
+      _mm512_storeu_pd(b->kt + k, _mm512_set1_pd(memo.k.kt));
+      _mm512_storeu_pd(b->ct + k, _mm512_set1_pd(memo.k.ct));
+      _mm512_storeu_pd(b->mu + k, _mm512_set1_pd(memo.k.mu));
+      _mm512_storeu_pd(b->ms + k, _mm512_set1_pd(memo.k.m_star));
+    } else {
+      int t = k;
+      for (unsigned left = touch; left; left &= left - 1u, t++) {
+        int l = __builtin_ctz(left);
+        (void)memo_consts(m, &memo, pi[l], pj[l]);
+        block_consts(b, t, &memo.k);
+      }
+    }
+    compress_store8(b->v[0] + k, touch, rvx);
+    compress_store8(b->v[1] + k, touch, rvy);
+    compress_store8(b->v[2] + k, touch, rvz);
+    if (rot)
+      for (int c = 0; c < 3; c++) {
+        compress_store8(b->wi[c] + k, touch, vi[3 + c]);
+        compress_store8(b->wj[c] + k, touch, vj[3 + c]);
+      }
+    if (hist_on) {
+      compress_store8(b->hx + k, touch, _mm512_maskz_loadu_pd(live, a->hx + e));
+      compress_store8(b->hy + k, touch, _mm512_maskz_loadu_pd(live, a->hy + e));
+      compress_store8(b->hz + k, touch, _mm512_maskz_loadu_pd(live, a->hz + e));
+      int t = k;
+      for (unsigned left = touch; left; left &= left - 1u, t++) {
+        int l = __builtin_ctz(left);
+        size_t i = (size_t)ii[l], j = (size_t)jj[l];
+        b->u[0][t] = a->vx[i] - a->vx[j];
+        b->u[1][t] = a->vy[i] - a->vy[j];
+        b->u[2][t] = a->vz[i] - a->vz[j];
+        if (rot) {
+          b->ui[0][t] = a->wx[i];
+          b->ui[1][t] = a->wy[i];
+          b->ui[2][t] = a->wz[i];
+          b->uj[0][t] = a->wx[j];
+          b->uj[1][t] = a->wy[j];
+          b->uj[2][t] = a->wz[j];
+        }
+      }
+    }
+    b->n = k + added;
+  }
+  block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st);
+  return q1 - q0 - skipped; /* the pairs whose rows were read */
+}
+
+/* hertz_pairs8_body, specialised on spin and tangential history. */
+__attribute__((target("avx512f,avx512dq"))) static size_t
+hertz_pairs8(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0, size_t q1,
+             double dt_hist, int rot, contact_block *b, pair_sink *sink, step_stats *st) {
+  const int hist_on = a->hx != NULL;
+  if (rot && hist_on)
+    return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 1, 1);
+  if (rot)
+    return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 1, 0);
+  if (hist_on)
+    return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 0, 1);
+  return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 0, 0);
+}
 #endif
 
 /* Pass 3 over rows [r0, r1): completes v_n from the new forces, takes the
@@ -2401,7 +2718,12 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   } else if (blocked) {
     contact_block b;
     pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
-    hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, NULL);
+#ifdef SD_DEM_DISPATCH
+    if (kernel == contact_block_avx512)
+      (void)hertz_pairs8(m, a, P, 0, np, dt_hist, rot, &b, &sink, &st);
+    else
+#endif
+      hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, NULL);
     pair_e = sink.energy;
   } else {
     pair_memo memo;

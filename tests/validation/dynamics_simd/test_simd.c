@@ -6,65 +6,137 @@
  * and tangential history (the kernel with spins and springs) and without
  * (the kernel without either), with tensile forces clamped and not. The
  * instruction sets this CPU lacks are reported and left out: at least the
- * baseline and the widest this CPU has are compared. The finishing pass
- * also goes eight rows at a time with AVX-512 (finish8_avx512); a granular
- * gas over a floor, with grains in free flight and frozen grains, compares
- * it too. */
+ * baseline and the widest this CPU has are compared. With AVX-512 the pair
+ * loop goes eight listed pairs at a time (hertz_pairs8) and the finishing
+ * pass eight rows at a time (finish8_avx512): the bed is also run with
+ * mixed radii (the pair constants lane by lane), and a granular gas over a
+ * floor has grains in free flight and frozen grains. Compared: every
+ * step's report (energies, extremes, counts, what the step proposal reads),
+ * then the state and the tangential springs. */
 #include "../dynamics_common/dem_harness.h"
 #include "sd_test.h"
+#include <slsdem/random.h>
 #include <string.h>
 
 static const char *simd_names[] = {"auto", "baseline", "avx2", "avx512"};
 
-/* The world's position, velocity, spin and force (12 n values; spins zero
- * without friction), then the extra values tail[0..extra). */
-static double *state_of(dem_world *w, const double *tail, int extra) {
+/* What a run is compared by: values appended in order, compared bit for bit. */
+typedef struct trace {
+  double *v;
+  size_t n, cap;
+} trace;
+
+static void trace_add(trace *t, double x) {
+  if (t->n == t->cap) {
+    size_t cap = t->cap ? 2 * t->cap : 4096;
+    double *v = realloc(t->v, cap * sizeof *v);
+    if (!v) {
+      CHECK(!"out of memory");
+      return;
+    }
+    t->v = v;
+    t->cap = cap;
+  }
+  t->v[t->n++] = x;
+}
+
+/* Every value of a step's report: energies, extremes, counts and what the
+ * step proposal reads (the pair loop's stats). */
+static void trace_report(trace *t, const sd_dem_report *r) {
+  const double v[] = {r->kinetic,
+                      r->elastic,
+                      r->gravity_pe,
+                      r->max_speed,
+                      r->max_drift_speed,
+                      r->max_overlap_rel,
+                      (double)r->n_moving,
+                      r->force_ratio,
+                      (double)r->nonfinite,
+                      r->contact_speed,
+                      r->approach_speed,
+                      r->approach_time,
+                      (double)r->contacts,
+                      (double)r->n_coasting,
+                      (double)r->coast_breaks};
+  for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
+    trace_add(t, v[k]);
+}
+
+/* The world's position, velocity, spin and force (zero spins without
+ * friction), and the tangential springs of its listed pairs. */
+static void trace_state(trace *t, dem_world *w) {
   size_t n = w->p.set.n;
   const char *names[] = {"position", "velocity", "angular_velocity", "force"};
-  double *state = malloc((12 * n + (size_t)extra) * sizeof *state);
   for (int f = 0; f < 4; f++)
     for (int c = 0; c < 3; c++) {
       const double *src = world_real(w, names[f], c);
-      if (src)
-        memcpy(state + (size_t)(3 * f + c) * n, src, n * sizeof(double));
-      else
-        memset(state + (size_t)(3 * f + c) * n, 0, n * sizeof(double));
+      for (size_t i = 0; i < n; i++)
+        trace_add(t, src ? src[i] : 0.0);
     }
-  memcpy(state + 12 * n, tail, (size_t)extra * sizeof *tail);
-  return state;
+  sd_dem_arrays arr;
+  world_arrays(w, &arr);
+  if (arr.hx)
+    for (size_t q = 0; q < arr.n_pairs; q++) {
+      trace_add(t, arr.hx[q]);
+      trace_add(t, arr.hy[q]);
+      trace_add(t, arr.hz[q]);
+    }
 }
 
-static double *run(int simd, int tangential, int clamp, size_t *n_out, long long *contacts) {
+/* Values of b that differ from a's in their bits (all of b's if the lengths differ). */
+static size_t trace_differ(const trace *a, const trace *b) {
+  if (a->n != b->n)
+    return b->n > a->n ? b->n : a->n;
+  size_t differ = 0;
+  for (size_t k = 0; k < a->n; k++)
+    differ += memcmp(&a->v[k], &b->v[k], sizeof(double)) != 0;
+  return differ;
+}
+
+/* The colliding bed (mixed: a third of the grains, drawn at random, of
+ * 1.002 times the radius, so that pairs of three kinds follow each other in
+ * the list): every step's report, then the state after 300 steps. */
+static trace run(int simd, int tangential, int clamp, int mixed, long long *contacts) {
   dem_world w;
   colliding_bed(&w, 24, 8, 25e-6, SD_DEM_HERTZ, tangential, 11);
+  if (mixed) { /* slightly larger, so that they still touch their neighbours */
+    double *radius = world_real(&w, "radius", 0);
+    for (size_t i = 0; i < w.p.set.n; i++) {
+      slsdem_rng rng;
+      slsdem_rng_init(&rng, 12, 0, i);
+      if (slsdem_rng_u01(&rng) < 1.0 / 3.0)
+        radius[i] *= 1.002;
+    }
+  }
   w.model.simd = simd;
   w.model.clamp = clamp;
-  size_t n = w.p.set.n;
   sd_dem_arrays arr;
   world_arrays(&w, &arr);
   double dt = sd_dem_stable_dt(&w.model, &arr, 1.0, 0.01, 0.2);
   sd_dem_report rep;
   memset(&rep, 0, sizeof rep);
-  for (int s = 0; s < 300; s++)
+  trace t = {NULL, 0, 0};
+  *contacts = 0;
+  for (int s = 0; s < 300; s++) {
     if (world_step(&w, dt, 1, &rep) != 0) {
       CHECK(!"a step failed");
       break;
     }
-  const double tail[2] = {rep.kinetic, rep.max_overlap_rel};
-  double *state = state_of(&w, tail, 2);
-  *n_out = n;
-  *contacts = rep.contacts;
+    trace_report(&t, &rep);
+    *contacts += rep.contacts;
+  }
+  trace_state(&t, &w);
   world_free(&w);
-  return state;
+  return t;
 }
 
 /* A granular gas landing on the floor, the finishing pass's other rows: grains in
  * free flight (marks after each rebuild), frozen grains (every 100 steps,
  * those that touch something and move slower than 1 m/s, whatever their
- * depth) and the energies taken at every step. The state after 600 steps,
- * its kinetic and potential energy and largest speed, the row-steps in free
- * flight and the frozen count. */
-static double *run_landing(int simd, size_t *n_out, long long *coasting, size_t *frozen) {
+ * depth) and the energies taken at every step. Every step's report, the
+ * state after 600 steps and the frozen count; the row-steps in free flight
+ * and the frozen count also apart. */
+static trace run_landing(int simd, long long *coasting, size_t *frozen) {
   const double r = 25e-6;
   const int nx = 12, nz = 10;
   double lo[3], hi[3];
@@ -78,92 +150,90 @@ static double *run_landing(int simd, size_t *n_out, long long *coasting, size_t 
   w.continuous = 1;
   w.coast = 1;
   cloud_fill(&w, nx, nz, r, CLOUD_GAS);
-  size_t n = w.p.set.n;
   sd_dem_arrays arr;
   world_arrays(&w, &arr);
   double dt = sd_dem_stable_dt(&w.model, &arr, 1.0, 0.02, 0.2);
   sd_dem_report rep;
   memset(&rep, 0, sizeof rep);
+  trace t = {NULL, 0, 0};
   *frozen = 0;
   for (int s = 0; s < 600; s++) {
     if (world_step(&w, dt, 1, &rep) != 0) {
       CHECK(!"a step failed");
       break;
     }
+    trace_report(&t, &rep);
     if (s % 100 == 99) {
       world_arrays(&w, &arr);
       *frozen = sd_dem_update_frozen(&w.model, &arr, -2 * r, 4 * r, 1.0, 1e6);
+      trace_add(&t, (double)*frozen);
       w.rows_changed = 1; /* the kernel prepares its rows anew */
     }
   }
-  const double tail[3] = {rep.kinetic, rep.gravity_pe, rep.max_speed};
-  double *state = state_of(&w, tail, 3);
-  *n_out = n;
+  trace_state(&t, &w);
   *coasting = w.coasting_steps;
   world_free(&w);
-  return state;
+  return t;
 }
 
 static int compare_landing(void) {
-  size_t n0, f0;
+  size_t f0;
   long long c0;
-  double *base = run_landing(SD_DEM_SIMD_BASELINE, &n0, &c0, &f0);
+  trace base = run_landing(SD_DEM_SIMD_BASELINE, &c0, &f0);
   CHECK(c0 > 0 && f0 > 0); /* the scene has both kinds of rows */
   int compared = 0;
   for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
     if (simd == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(simd))
       continue;
-    size_t n, f;
+    size_t f;
     long long c;
-    double *s = run_landing(simd, &n, &c, &f);
-    CHECK(n == n0 && c == c0 && f == f0);
-    size_t differ = 0;
-    for (size_t k = 0; k < 12 * n0 + 3 && n == n0; k++)
-      differ += memcmp(&s[k], &base[k], sizeof(double)) != 0;
+    trace t = run_landing(simd, &c, &f);
+    CHECK(c == c0 && f == f0);
+    size_t differ = trace_differ(&base, &t);
     printf("gas on a floor: %s against baseline: %zu of %zu values differ (%lld row-steps in free "
-           "flight, %zu frozen, potential energy %.17g J)\n",
-           simd_names[simd], differ, 12 * n0 + 3, c, f, s[12 * n0 + 1]);
+           "flight, %zu frozen)\n",
+           simd_names[simd], differ, base.n, c, f);
     CHECK(differ == 0);
     compared++;
-    free(s);
+    free(t.v);
   }
-  free(base);
+  free(base.v);
   return compared;
 }
 
 int main(void) {
   int compared = compare_landing();
-  for (int tangential = 1; tangential >= 0; tangential--)
-    for (int clamp = 1; clamp >= 0; clamp--) {
-      size_t n0;
+  /* the four kernels, and the mixed radii with the widest */
+  for (int variant = 0; variant < 5; variant++) {
+    const int tangential = variant < 4 ? variant < 2 : 1,
+              clamp = variant < 4 ? variant % 2 == 0 : 1, mixed = variant == 4;
+    {
       long long c0;
-      double *base = run(SD_DEM_SIMD_BASELINE, tangential, clamp, &n0, &c0);
+      trace base = run(SD_DEM_SIMD_BASELINE, tangential, clamp, mixed, &c0);
       CHECK(c0 > 0);
       for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
         if (simd == SD_DEM_SIMD_BASELINE)
           continue;
         if (!sd_dem_simd_supported(simd)) {
-          printf("tangential %d, clamp %d: %s not on this CPU, left out\n", tangential, clamp,
-                 simd_names[simd]);
+          printf("tangential %d, clamp %d, mixed %d: %s not on this CPU, left out\n", tangential,
+                 clamp, mixed, simd_names[simd]);
           continue;
         }
-        size_t n;
         long long c;
-        double *s = run(simd, tangential, clamp, &n, &c);
-        CHECK(n == n0 && c == c0);
-        size_t differ = 0;
-        for (size_t k = 0; k < 12 * n0 + 2 && n == n0; k++)
-          differ += memcmp(&s[k], &base[k], sizeof(double)) != 0;
-        printf("tangential %d, clamp %d: %s against baseline: %zu of %zu values differ (%lld "
-               "contacts, kinetic energy %.17g J)\n",
-               tangential, clamp, simd_names[simd], differ, 12 * n0 + 2, c, s[12 * n0]);
+        trace t = run(simd, tangential, clamp, mixed, &c);
+        CHECK(c == c0);
+        size_t differ = trace_differ(&base, &t);
+        printf("tangential %d, clamp %d, mixed %d: %s against baseline: %zu of %zu values differ "
+               "(%lld contact-steps)\n",
+               tangential, clamp, mixed, simd_names[simd], differ, base.n, c);
         CHECK(differ == 0);
         compared++;
-        free(s);
+        free(t.v);
       }
-      free(base);
+      free(base.v);
     }
-  /* auto at least, on any CPU: once for the landing, four times for the bed */
-  CHECK(compared >= 5);
+  }
+  /* auto at least, on any CPU: once for the landing, five times for the bed */
+  CHECK(compared >= 6);
   return sd_test_finish("validation_dynamics_simd");
 }
