@@ -2142,7 +2142,12 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
   const int n = b->n;
   if (n == 0)
     return;
+  /* whole vectors: the lanes past n hold earlier contacts of this step or
+   * zeros (hertz_pairs8_body), are computed and not read; the kernel's
+   * scalar remainder took about a tenth of its time */
+  b->n = (n + 7) & ~7;
   contact_block_avx512(b, m->clamp, rot, hist_on, dt_hist);
+  b->n = n;
   if (hist_on)
     for (int k = 0; k < n; k++) {
       size_t q = b->q[k];
@@ -2243,7 +2248,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
   const int32_t *frozen = a->frozen;
   pair_memo memo;
   memo_init(&memo);
-  b->n = 0;
+  memset(b, 0, sizeof *b);          /* block_flush8 computes whole vectors */
   const double margin = 1.0 + 1e-9; /* note_approach's */
   const __m512d zero = _mm512_setzero_pd();
   const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
