@@ -2144,7 +2144,7 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
     return;
   /* whole vectors: the lanes past n hold earlier contacts of this step or
    * zeros (hertz_pairs8_body), are computed and not read; the kernel's
-   * scalar remainder took about a tenth of its time */
+   * scalar remainder was among its hottest instructions (perf annotate) */
   b->n = (n + 7) & ~7;
   contact_block_avx512(b, m->clamp, rot, hist_on, dt_hist);
   b->n = n;
