@@ -263,12 +263,13 @@ static inline void rolling_torque(double mu_r, double r_star, double fn, const d
 /* Per-particle scratch rows of the step (PK doubles each, two cache lines): a
  * packed copy of what the pair loop reads for every listed pair, so that a
  * pair touches two lines per particle instead of one line in each of ten
- * arrays. The half-step velocities, which only contacts with history read,
- * stay in the fields. */
+ * arrays. The half-step velocity, which only contacts with history read,
+ * fills the free slots (for the eight-pair loop; the scalar one reads the
+ * fields); the half-step spin stays in the fields. */
 enum {
   PK = SD_DEM_ROW_DOUBLES,
-  PK_X = 0,                 /* x, y, z, r, mass, material, frozen */
-  PK_VP = 8,                /* predicted full-step velocity (3) and spin (3) */
+  PK_X = 0,                 /* x, y, z, r, mass, material, frozen, half-step vx */
+  PK_VP = 8,                /* predicted full-step velocity (3) and spin (3), half-step vy, vz */
   FK = SD_DEM_FORCE_DOUBLES /* per-particle force (3) and torque (3) accumulators */
 };
 
@@ -631,6 +632,11 @@ static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, 
   pk[4] = mi;
   pk[5] = (double)a->mat[i];
   pk[6] = a->frozen && a->frozen[i] ? 1.0 : 0.0;
+  /* the half-step velocity (the last drift), which the eight-pair loop reads
+   * with the row for the springs' slip; the spin's stays in the fields */
+  pk[7] = a->vx[i];
+  pk[PK_VP + 6] = a->vy[i];
+  pk[PK_VP + 7] = a->vz[i];
   const double *v = pk + PK_VP;
   /* scalars, not arrays: arrays stay on the stack and their reload as one
    * 16-byte load after two 8-byte stores stalls (no store forwarding) */
@@ -2049,9 +2055,8 @@ finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
                    frozen_lanes
                        ? _mm512_mask_blend_pd(still, _mm512_setzero_pd(), _mm512_set1_pd(1.0))
                        : _mm512_setzero_pd(),
-                   _mm512_setzero_pd()};
-  __m512d t1[8] = {
-      vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], _mm512_setzero_pd(), _mm512_setzero_pd()};
+                   v[0]};
+  __m512d t1[8] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], v[1], v[2]}; /* as row_prepare */
   __m512d tf[8] = {_mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[0])),
                    _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[1])),
                    _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[2])),
@@ -2067,8 +2072,8 @@ finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
     if (flying >> k & 1u)
       continue;
     double *pk = P + PK * (i0 + (size_t)k), *fk = F + FK * (i0 + (size_t)k);
-    _mm512_mask_storeu_pd(pk, 0x7f, t0[k]);
-    _mm512_mask_storeu_pd(pk + PK_VP, 0x3f, t1[k]);
+    _mm512_store_pd(pk, t0[k]);
+    _mm512_store_pd(pk + PK_VP, t1[k]);
     _mm512_mask_storeu_pd(fk, 0x3f, tf[k]);
   }
   out->coasting += (size_t)__builtin_popcount((unsigned)flying);
@@ -2299,7 +2304,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
     const __mmask8 act = (__mmask8)(live & ~skip);
     if (!act)
       continue;
-    /* xi[c], xj[c]: x, y, z, r, mass, material of the eight rows i, j */
+    /* xi[c], xj[c]: x, y, z, r, mass, material, frozen, half-step vx of the rows i, j */
     __m512d xi[8], xj[8];
     for (int l = 0; l < 8; l++) {
       xi[l] = _mm512_load_pd(pi[l]);
@@ -2318,7 +2323,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
     const __mmask8 touch = (__mmask8)(act & _mm512_cmp_pd_mask(d2, rs2, _CMP_NGE_UQ) &
                                       _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ));
     const __mmask8 apart = (__mmask8)(act & ~touch);
-    /* vi[c], vj[c]: predicted velocity (3) and spin (3) */
+    /* vi[c], vj[c]: predicted velocity (3) and spin (3), half-step vy, vz */
     __m512d vi[8], vj[8];
     for (int l = 0; l < 8; l++) {
       vi[l] = _mm512_load_pd(pi[l] + PK_VP);
@@ -2413,14 +2418,15 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
       compress_store8(b->hx + k, touch, _mm512_maskz_loadu_pd(live, a->hx + e));
       compress_store8(b->hy + k, touch, _mm512_maskz_loadu_pd(live, a->hy + e));
       compress_store8(b->hz + k, touch, _mm512_maskz_loadu_pd(live, a->hz + e));
-      int t = k;
-      for (unsigned left = touch; left; left &= left - 1u, t++) {
-        int l = __builtin_ctz(left);
-        size_t i = (size_t)ii[l], j = (size_t)jj[l];
-        b->u[0][t] = a->vx[i] - a->vx[j];
-        b->u[1][t] = a->vy[i] - a->vy[j];
-        b->u[2][t] = a->vz[i] - a->vz[j];
-        if (rot) {
+      /* the half-step velocities from the rows (row_prepare), the spins from the fields */
+      compress_store8(b->u[0] + k, touch, _mm512_sub_pd(xi[7], xj[7]));
+      compress_store8(b->u[1] + k, touch, _mm512_sub_pd(vi[6], vj[6]));
+      compress_store8(b->u[2] + k, touch, _mm512_sub_pd(vi[7], vj[7]));
+      if (rot) {
+        int t = k;
+        for (unsigned left = touch; left; left &= left - 1u, t++) {
+          int l = __builtin_ctz(left);
+          size_t i = (size_t)ii[l], j = (size_t)jj[l];
           b->ui[0][t] = a->wx[i];
           b->ui[1][t] = a->wy[i];
           b->ui[2][t] = a->wz[i];
