@@ -2378,8 +2378,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
                             touch, _mm512_add_epi64(_mm512_set1_epi64((long long)e), lane)));
     _mm512_storeu_si512(b->i + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(ii)));
     _mm512_storeu_si512(b->j + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(jj)));
-    memset(b->side + k, 3, 8);
-    memset(b->rate + k, 0, 8);
+    /* side and rate stay unset: block_flush8 adds both sides and has no rates */
     compress_store8(b->dx + k, touch, dx);
     compress_store8(b->dy + k, touch, dy);
     compress_store8(b->dz + k, touch, dz);
