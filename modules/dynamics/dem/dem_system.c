@@ -2263,43 +2263,28 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
     const double *pi[8], *pj[8];
     uint64_t ii[8], jj[8];
     unsigned skip = 0;
-    if (cnt == 8 && e + 8 + PREFETCH_AHEAD <= q1) { /* the same, without a branch per pair */
-      for (int l = 0; l < 8; l++) {
-        size_t i = (size_t)a->pairs[e + (size_t)l].i, j = (size_t)a->pairs[e + (size_t)l].j;
+    for (int l = cnt; l < 8; l++) { /* past the range: lanes that read a zero row */
+      pi[l] = pj[l] = zero_row;
+      ii[l] = jj[l] = 0;
+    }
+    for (int l = 0; l < cnt; l++) {
+      size_t i = (size_t)a->pairs[e + (size_t)l].i, j = (size_t)a->pairs[e + (size_t)l].j;
+      if (e + (size_t)l + PREFETCH_AHEAD < q1) { /* both lines of the row */
         const double *pa = P + PK * (size_t)a->pairs[e + (size_t)l + PREFETCH_AHEAD].j;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
-        unsigned s = coast ? (coast[i] | coast[j]) != 0 : 0u;
-        if (frozen)
-          s |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
-        skip |= s << l;
-        pi[l] = s ? zero_row : P + PK * i;
-        pj[l] = s ? zero_row : P + PK * j;
-        ii[l] = i;
-        jj[l] = j;
       }
-    } else
-      for (int l = 0; l < 8; l++) {
-        pi[l] = pj[l] = zero_row;
-        ii[l] = jj[l] = 0;
-        if (l >= cnt)
-          continue;
-        size_t i = (size_t)a->pairs[e + (size_t)l].i, j = (size_t)a->pairs[e + (size_t)l].j;
-        if (e + (size_t)l + PREFETCH_AHEAD < q1) { /* both lines of the row */
-          const double *pa = P + PK * (size_t)a->pairs[e + (size_t)l + PREFETCH_AHEAD].j;
-          __builtin_prefetch(pa);
-          __builtin_prefetch(pa + 8);
-        }
-        /* coasting: apart and not closing; both frozen: skipped, rows not read */
-        if ((coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j])) {
-          skip |= 1u << l;
-          continue;
-        }
-        pi[l] = P + PK * i;
-        pj[l] = P + PK * j;
-        ii[l] = i;
-        jj[l] = j;
-      }
+      /* coasting: apart and not closing; both frozen: skipped, rows not read
+       * (selects, not branches: the test is a coin toss in a freezing bed) */
+      unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
+      if (frozen)
+        sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
+      skip |= sk << l;
+      pi[l] = sk ? zero_row : P + PK * i;
+      pj[l] = sk ? zero_row : P + PK * j;
+      ii[l] = i;
+      jj[l] = j;
+    }
     skipped += (size_t)__builtin_popcount(skip);
     const __mmask8 act = (__mmask8)(live & ~skip);
     if (!act)
