@@ -825,7 +825,7 @@ enum { ROW_CHUNK = 1024, PAIR_CHUNK = 2048 };
  * finer than a chunk, so that the pairs can be split evenly (ranges of
  * 1024-row chunks were 5.5 % apart in time over stage 1 of the thesis bed: its
  * pairs lie in a few chunks of low rows) */
-enum { OWNER_SHIFT = 7 };
+enum { OWNER_SHIFT = SD_DEM_OWNER_SHIFT };
 
 /* How many listed pairs ahead the pair loop asks for the partner's packed
  * row: the rows i follow the list's order, which the hardware prefetcher
@@ -1196,6 +1196,34 @@ static inline void gather_motion(double v[3][CB], double wi[3][CB], double wj[3]
   }
 }
 
+/* The cost of the current owner block, kept in a register: an add to memory
+ * per pair made each pair wait for the last one's store (a quarter of the
+ * samples of a coasting pour on two threads). Sums of quarters are exact,
+ * so the totals do not depend on the grouping. */
+typedef struct block_tally {
+  size_t block; /* SIZE_MAX: none yet */
+  double sum;
+} block_tally;
+
+/* Counts an entry of side `side` of pair (i, j) for the owner block of its
+ * own row: 1 for a pair whose rows are read, a quarter for a skip. */
+static inline void tally_add(block_tally *t, double *block_cost, size_t i, size_t j, unsigned side,
+                             int skip) {
+  size_t c = ((side & 1u) ? i : j) >> OWNER_SHIFT;
+  if (c != t->block) {
+    if (t->block != SIZE_MAX)
+      block_cost[t->block] += t->sum;
+    t->block = c;
+    t->sum = 0.0;
+  }
+  t->sum += skip ? 0.25 : 1.0;
+}
+
+static inline void tally_end(block_tally *t, double *block_cost) {
+  if (t->block != SIZE_MAX)
+    block_cost[t->block] += t->sum;
+}
+
 /* Pairs [q0, q1) of a Hertz model without rolling resistance, or with a
  * list the pairs list[q0..q1) (4 q + sides, sd_dem_owned). In slot mode the
  * caller has zeroed nothing: pairs not in contact get zero slots here. With
@@ -1212,12 +1240,7 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
   pair_memo memo;
   memo_init(&memo);
   b->n = 0;
-  /* the cost of the current owner block, kept in a register: an add to memory
-   * per pair made each pair wait for the last one's store (a quarter of the
-   * samples of a coasting pour on two threads). Sums of quarters are exact,
-   * so the totals do not depend on the grouping. */
-  size_t cost_block = SIZE_MAX;
-  double cost_sum = 0.0;
+  block_tally tally = {SIZE_MAX, 0.0};
   for (size_t e = q0; e < q1; e++) {
     size_t q = list ? (size_t)(list[e] >> 2) : e;
     unsigned side = list ? (unsigned)(list[e] & 3u) : 3u;
@@ -1231,16 +1254,8 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
     int skip = (coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j]);
-    if (block_cost) { /* for the threads' shares: a skip costs a quarter of a read */
-      size_t c = ((side & 1u) ? i : j) >> OWNER_SHIFT;
-      if (c != cost_block) {
-        if (cost_block != SIZE_MAX)
-          block_cost[cost_block] += cost_sum;
-        cost_block = c;
-        cost_sum = 0.0;
-      }
-      cost_sum += skip ? 0.25 : 1.0;
-    }
+    if (block_cost) /* for the threads' shares */
+      tally_add(&tally, block_cost, i, j, side, skip);
     if (skip) {
       if (!sink->F) {
         for (int c = 0; c < 9; c++)
@@ -1342,8 +1357,8 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st, mr);
   }
   block_flush(m, b, fn, a, rot, hist_on, dt_hist, sink, st, mr);
-  if (block_cost && cost_block != SIZE_MAX)
-    block_cost[cost_block] += cost_sum;
+  if (block_cost)
+    tally_end(&tally, block_cost);
   return q1 - q0 - skipped; /* the pairs whose rows were read */
 }
 
@@ -1581,12 +1596,17 @@ static int ghost_slots(sd_dem_owned *o, const sd_dem_arrays *a, size_t nt) {
   for (size_t r = 0; r < n; r++)
     ng += slot_of[r] == 0;
   if (o->cap_ghosts < ng) {
+    /* the ghosts aligned as the packed rows: the eight-pair loop reads both
+     * as whole cache lines (their old contents are never read again) */
+    void *g = NULL;
     if (room((void **)&o->ghost_rows, ng, sizeof(size_t)) ||
-        room((void **)&o->ghost, ng, SD_DEM_GHOST_DOUBLES * sizeof(double))) {
+        posix_memalign(&g, 128, (ng ? ng : 1) * SD_DEM_GHOST_DOUBLES * sizeof(double)) != 0) {
       o->cap_ghosts = 0;
       free(slot_of);
       return SLSDEM_ERR_NOMEM;
     }
+    free(o->ghost);
+    o->ghost = g;
     o->cap_ghosts = ng;
   }
   ng = 0;
@@ -2135,15 +2155,16 @@ min_image8(__m512d d, double length, int periodic) {
   return _mm512_mask_add_pd(d, below, d, l);
 }
 
-/* block_flush for a block of one thread's pairs summed into F (sink->F, no
- * rates, both sides): the kernel, then each contact's force and torques
- * added into its two rows in block order, as add_on_i and add_on_j do. The
+/* block_flush for a block of pairs summed into F (sink->F, no rates): the
+ * kernel, then each contact's force and torques added into its rows in
+ * block order, as add_on_i and add_on_j do: both rows, or with `owned` the
+ * rows of its side (sd_dem_owned; the springs stored by spring_store). The
  * rows are added as vectors (the unused lanes add -0.0, which leaves every
  * value as it is), and a run of contacts on one row i is summed in a
  * register: the same additions in the same order. */
-__attribute__((target("avx512f,avx512dq"))) static void
-block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
-             double dt_hist, pair_sink *sink, step_stats *st) {
+__attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) void
+block_flush8_body(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
+                  double dt_hist, pair_sink *sink, step_stats *st, const int owned) {
   const int n = b->n;
   if (n == 0)
     return;
@@ -2153,7 +2174,10 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
   b->n = (n + 7) & ~7;
   contact_block_avx512(b, m->clamp, rot, hist_on, dt_hist);
   b->n = n;
-  if (hist_on)
+  if (hist_on && owned)
+    for (int k = 0; k < n; k++)
+      spring_store(a, sink, b->q[k], b->side[k], b->hx[k], b->hy[k], b->hz[k]);
+  else if (hist_on)
     for (int k = 0; k < n; k++) {
       size_t q = b->q[k];
       a->hx[q] = b->hx[k];
@@ -2166,6 +2190,7 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
   __m512d acc = neg0;
   size_t row = SIZE_MAX; /* the row summed in acc */
   double energy = sink->energy;
+  long long counted = 0; /* a shared pair counts once: on the side of its i */
   for (int k0 = 0; k0 < n; k0 += 8) {
     const int cnt = n - k0 < 8 ? n - k0 : 8;
     const __mmask8 live = (__mmask8)(cnt == 8 ? 0xff : (1u << cnt) - 1u);
@@ -2196,6 +2221,20 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
     for (int l = 0; l < cnt; l++) {
       const int k = k0 + l;
       size_t i = b->i[k], j = b->j[k];
+      if (owned) { /* the rows of its side, each added in memory */
+        const unsigned side = b->side[k];
+        if (side & 1u) {
+          double *fi = F + FK * i;
+          _mm512_store_pd(fi, _mm512_add_pd(_mm512_load_pd(fi), ri[l]));
+          energy += b->e[k];
+          counted++;
+        }
+        if (side & 2u) {
+          double *fj = F + FK * j;
+          _mm512_store_pd(fj, _mm512_add_pd(_mm512_load_pd(fj), rj[l]));
+        }
+        continue;
+      }
       if (i != row) {
         if (row != SIZE_MAX)
           _mm512_store_pd(F + FK * row, acc);
@@ -2204,11 +2243,13 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
       }
       acc = _mm512_add_pd(acc, ri[l]);
       energy += b->e[k];
+      counted++;
       double *fj = F + FK * j; /* j != i: never the row in acc */
       _mm512_store_pd(fj, _mm512_add_pd(_mm512_load_pd(fj), rj[l]));
     }
   }
-  _mm512_store_pd(F + FK * row, acc);
+  if (row != SIZE_MAX)
+    _mm512_store_pd(F + FK * row, acc);
   sink->energy = energy;
   double lanes_v[8], lanes_o[8];
   _mm512_storeu_pd(lanes_v, v_eq2);
@@ -2219,8 +2260,19 @@ block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot,
     if (lanes_o[l] > st->max_ov)
       st->max_ov = lanes_o[l];
   }
-  st->contacts += n;
+  st->contacts += counted;
   b->n = 0;
+}
+
+/* block_flush8_body, specialised: one thread's pairs (both sides), or an
+ * owner list's. */
+__attribute__((target("avx512f,avx512dq"))) static void
+block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
+             double dt_hist, pair_sink *sink, step_stats *st, int owned) {
+  if (owned)
+    block_flush8_body(m, b, a, rot, hist_on, dt_hist, sink, st, 1);
+  else
+    block_flush8_body(m, b, a, rot, hist_on, dt_hist, sink, st, 0);
 }
 
 /* Stores lanes `keep` of v, in lane order, at p (eight doubles written). */
@@ -2229,12 +2281,23 @@ compress_store8(double *p, __mmask8 keep, __m512d v) {
   _mm512_storeu_pd(p, _mm512_maskz_compress_pd(keep, v));
 }
 
+/* Row t of a block's half-step spins u: of row r, from the fields or from
+ * its ghost (the packed row, then velocity and spin). */
+static inline void block_spin(double (*u)[CB], int t, const sd_dem_arrays *a, size_t r,
+                              const double *ghost) {
+  u[0][t] = ghost ? ghost[PK + 3] : a->wx[r];
+  u[1][t] = ghost ? ghost[PK + 4] : a->wy[r];
+  u[2][t] = ghost ? ghost[PK + 5] : a->wz[r];
+}
+
 /* An all-zero packed row: what a skipped lane reads (no contact, no approach) */
 static const _Alignas(64) double zero_row[PK];
 
 /* hertz_pairs for pairs [q0, q1) of the list of one thread summed into F
- * (sink->F, no rates, no ghosts, no owner list): eight listed pairs at a
- * time. Their rows are read as the rows of an 8 x 8 block and transposed;
+ * (sink->F, no rates), or with `owned` for entries [q0, q1) of an owner list
+ * (list: 4 q + sides, sd_dem_owned; the partners of shared entries from
+ * their ghosts when sink->ghost; block_cost as hertz_pairs): eight listed
+ * pairs at a time. Their rows are read as the rows of an 8 x 8 block and transposed;
  * separation, contact test, spring release and the test of the approach
  * notes are computed in lanes with the scalar code's operations in its
  * order; the contacts are compressed into the block. A pair passing the
@@ -2245,10 +2308,12 @@ static const _Alignas(64) double zero_row[PK];
  * memo_consts. Why: the scalar loop was bound by its instruction count, as
  * the finishing pass was (module README, "Particle passes"). */
 __attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) size_t
-hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0, size_t q1,
-                  double dt_hist, contact_block *b, pair_sink *sink, step_stats *st, const int rot,
-                  const int hist_on) {
+hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const uint64_t *list,
+                  size_t q0, size_t q1, double dt_hist, contact_block *b, pair_sink *sink,
+                  step_stats *st, double *block_cost, const int rot, const int hist_on,
+                  const int owned) {
   size_t skipped = 0;
+  block_tally tally = {SIZE_MAX, 0.0};
   const uint8_t *coast = a->coast;
   const int32_t *frozen = a->frozen;
   pair_memo memo;
@@ -2261,16 +2326,22 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
     const int cnt = q1 - e < 8 ? (int)(q1 - e) : 8;
     const __mmask8 live = (__mmask8)(cnt == 8 ? 0xff : (1u << cnt) - 1u);
     const double *pi[8], *pj[8];
-    uint64_t ii[8], jj[8];
-    unsigned skip = 0;
+    uint64_t ii[8], jj[8], qq[8];
+    unsigned char sides[8];
+    unsigned skip = 0, ghosts = 0;  /* lanes whose partner is a ghost */
     for (int l = cnt; l < 8; l++) { /* past the range: lanes that read a zero row */
       pi[l] = pj[l] = zero_row;
-      ii[l] = jj[l] = 0;
+      ii[l] = jj[l] = qq[l] = 0;
+      sides[l] = 3u;
     }
     for (int l = 0; l < cnt; l++) {
-      size_t i = (size_t)a->pairs[e + (size_t)l].i, j = (size_t)a->pairs[e + (size_t)l].j;
-      if (e + (size_t)l + PREFETCH_AHEAD < q1) { /* both lines of the row */
-        const double *pa = P + PK * (size_t)a->pairs[e + (size_t)l + PREFETCH_AHEAD].j;
+      const size_t el = e + (size_t)l;
+      const size_t q = owned ? (size_t)(list[el] >> 2) : el;
+      const unsigned side = owned ? (unsigned)(list[el] & 3u) : 3u;
+      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      if (el + PREFETCH_AHEAD < q1) { /* both lines of the row */
+        const size_t qa = owned ? (size_t)(list[el + PREFETCH_AHEAD] >> 2) : el + PREFETCH_AHEAD;
+        const double *pa = P + PK * (size_t)a->pairs[qa].j;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
       }
@@ -2284,6 +2355,18 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
       pj[l] = sk ? zero_row : P + PK * j;
       ii[l] = i;
       jj[l] = j;
+      qq[l] = q;
+      sides[l] = (unsigned char)side;
+      if (owned && block_cost)
+        tally_add(&tally, block_cost, i, j, side, (int)sk);
+      if (owned && sink->ghost && side != 3u && !sk) { /* the partner's copy */
+        const double *g = sink->ghost + SD_DEM_GHOST_DOUBLES * sink->entry_slot[el];
+        if (side == 1u)
+          pj[l] = g;
+        else
+          pi[l] = g;
+        ghosts |= 1u << l;
+      }
     }
     skipped += (size_t)__builtin_popcount(skip);
     const __mmask8 act = (__mmask8)(live & ~skip);
@@ -2320,7 +2403,12 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
                   rvz = _mm512_sub_pd(vi[2], vj[2]);
     if (apart) {
       const __mmask8 lost = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, rs2, _CMP_GE_OQ));
-      if (hist_on && lost) { /* contact lost: spring released */
+      if (hist_on && lost && owned) { /* contact lost: spring released */
+        for (unsigned left = lost; left; left &= left - 1u) {
+          int l = __builtin_ctz(left);
+          spring_store(a, sink, (size_t)qq[l], sides[l], 0.0, 0.0, 0.0);
+        }
+      } else if (hist_on && lost) {
         _mm512_mask_storeu_pd(a->hx + e, lost, zero);
         _mm512_mask_storeu_pd(a->hy + e, lost, zero);
         _mm512_mask_storeu_pd(a->hz + e, lost, zero);
@@ -2356,14 +2444,21 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
     if (!touch)
       continue;
     if (b->n > CB - 8)
-      block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st);
+      block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
     const int k = b->n, added = __builtin_popcount(touch);
-    _mm512_storeu_si512(b->q + k,
-                        _mm512_maskz_compress_epi64(
-                            touch, _mm512_add_epi64(_mm512_set1_epi64((long long)e), lane)));
+    if (owned) {
+      _mm512_storeu_si512(b->q + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(qq)));
+      int t = k;
+      for (unsigned left = touch; left; left &= left - 1u, t++)
+        b->side[t] = sides[__builtin_ctz(left)];
+    } else
+      _mm512_storeu_si512(b->q + k,
+                          _mm512_maskz_compress_epi64(
+                              touch, _mm512_add_epi64(_mm512_set1_epi64((long long)e), lane)));
     _mm512_storeu_si512(b->i + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(ii)));
     _mm512_storeu_si512(b->j + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(jj)));
-    /* side and rate stay unset: block_flush8 adds both sides and has no rates */
+    /* the rate stays unset, and the side with one thread's pairs: block_flush8
+     * then adds both sides, and it has no rates */
     compress_store8(b->dx + k, touch, dx);
     compress_store8(b->dy + k, touch, dy);
     compress_store8(b->dz + k, touch, dz);
@@ -2398,10 +2493,20 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
         compress_store8(b->wi[c] + k, touch, vi[3 + c]);
         compress_store8(b->wj[c] + k, touch, vj[3 + c]);
       }
-    if (hist_on) {
+    if (hist_on && owned) { /* the springs of the listed pairs, not of [e, e + 8) */
+      int t = k;
+      for (unsigned left = touch; left; left &= left - 1u, t++) {
+        size_t q = (size_t)qq[__builtin_ctz(left)];
+        b->hx[t] = a->hx[q];
+        b->hy[t] = a->hy[q];
+        b->hz[t] = a->hz[q];
+      }
+    } else if (hist_on) {
       compress_store8(b->hx + k, touch, _mm512_maskz_loadu_pd(live, a->hx + e));
       compress_store8(b->hy + k, touch, _mm512_maskz_loadu_pd(live, a->hy + e));
       compress_store8(b->hz + k, touch, _mm512_maskz_loadu_pd(live, a->hz + e));
+    }
+    if (hist_on) {
       /* the half-step velocities from the rows (row_prepare), the spins from the fields */
       compress_store8(b->u[0] + k, touch, _mm512_sub_pd(xi[7], xj[7]));
       compress_store8(b->u[1] + k, touch, _mm512_sub_pd(vi[6], vj[6]));
@@ -2411,33 +2516,45 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size
         for (unsigned left = touch; left; left &= left - 1u, t++) {
           int l = __builtin_ctz(left);
           size_t i = (size_t)ii[l], j = (size_t)jj[l];
-          b->ui[0][t] = a->wx[i];
-          b->ui[1][t] = a->wy[i];
-          b->ui[2][t] = a->wz[i];
-          b->uj[0][t] = a->wx[j];
-          b->uj[1][t] = a->wy[j];
-          b->uj[2][t] = a->wz[j];
+          /* a partner's half-step spin from its ghost (pack_ghosts) */
+          const unsigned from_ghost = owned ? (ghosts >> l & 1u) * sides[l] : 0u;
+          block_spin(b->ui, t, a, i, from_ghost == 2u ? pi[l] : NULL);
+          block_spin(b->uj, t, a, j, from_ghost == 1u ? pj[l] : NULL);
         }
       }
     }
     b->n = k + added;
   }
-  block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st);
+  block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
+  if (owned && block_cost)
+    tally_end(&tally, block_cost);
   return q1 - q0 - skipped; /* the pairs whose rows were read */
 }
 
-/* hertz_pairs8_body, specialised on spin and tangential history. */
+/* hertz_pairs8_body, specialised on spin and tangential history, for one
+ * thread's pairs (list NULL) or an owner list. */
 __attribute__((target("avx512f,avx512dq"))) static size_t
-hertz_pairs8(const sd_dem_model *m, sd_dem_arrays *a, const double *P, size_t q0, size_t q1,
-             double dt_hist, int rot, contact_block *b, pair_sink *sink, step_stats *st) {
+hertz_pairs8(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const uint64_t *list,
+             size_t q0, size_t q1, double dt_hist, int rot, contact_block *b, pair_sink *sink,
+             step_stats *st, double *block_cost) {
   const int hist_on = a->hx != NULL;
-  if (rot && hist_on)
-    return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 1, 1);
-  if (rot)
-    return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 1, 0);
-  if (hist_on)
-    return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 0, 1);
-  return hertz_pairs8_body(m, a, P, q0, q1, dt_hist, b, sink, st, 0, 0);
+#define SD_DEM_PAIRS8(R, H, O)                                                                     \
+  hertz_pairs8_body(m, a, P, list, q0, q1, dt_hist, b, sink, st, block_cost, R, H, O)
+#define SD_DEM_PAIRS8_OF(O)                                                                        \
+  do {                                                                                             \
+    if (rot && hist_on)                                                                            \
+      return SD_DEM_PAIRS8(1, 1, O);                                                               \
+    if (rot)                                                                                       \
+      return SD_DEM_PAIRS8(1, 0, O);                                                               \
+    if (hist_on)                                                                                   \
+      return SD_DEM_PAIRS8(0, 1, O);                                                               \
+    return SD_DEM_PAIRS8(0, 0, O);                                                                 \
+  } while (0)
+  if (list)
+    SD_DEM_PAIRS8_OF(1);
+  SD_DEM_PAIRS8_OF(0);
+#undef SD_DEM_PAIRS8_OF
+#undef SD_DEM_PAIRS8
 }
 #endif
 
@@ -2731,7 +2848,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
 #ifdef SD_DEM_DISPATCH
     if (kernel == contact_block_avx512)
-      (void)hertz_pairs8(m, a, P, 0, np, dt_hist, rot, &b, &sink, &st);
+      (void)hertz_pairs8(m, a, P, NULL, 0, np, dt_hist, rot, &b, &sink, &st, NULL);
     else
 #endif
       hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, NULL);
@@ -2800,8 +2917,14 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           step_cost[c] = 0.0;
-        (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, block_fn,
-                          &b, &sink, &local, step_cost, NULL);
+#ifdef SD_DEM_DISPATCH
+        if (kernel == contact_block_avx512)
+          (void)hertz_pairs8(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, &b,
+                             &sink, &local, step_cost);
+        else
+#endif
+          (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot,
+                            block_fn, &b, &sink, &local, step_cost, NULL);
         o->defer_n[t] = sink.n_defer;
         o->pair_seconds[t] = wall_seconds() - t0;
         /* the range's pair time shared out over its blocks by their counts,

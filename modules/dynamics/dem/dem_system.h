@@ -155,6 +155,9 @@ typedef struct sd_dem_owned {
   size_t cap_entries, cap_defer, cap_threads, cap_blocks, cap_ghosts;
 } sd_dem_owned;
 
+/* rows per owner block, as a shift (128) */
+#define SD_DEM_OWNER_SHIFT 7
+
 /* doubles per ghost: the packed row, then velocity and spin (3 + 3), padding */
 #define SD_DEM_GHOST_DOUBLES (SD_DEM_ROW_DOUBLES + 8)
 

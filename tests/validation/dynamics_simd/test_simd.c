@@ -12,7 +12,10 @@
  * mixed radii (the pair constants lane by lane), and a granular gas over a
  * floor has grains in free flight and frozen grains. Compared: every
  * step's report (energies, extremes, counts, what the step proposal reads),
- * then the state and the tangential springs. */
+ * then the state and the tangential springs. And the same on two threads
+ * that own their rows (the eight-pair loop over each thread's list, with
+ * the partners it shares read from their ghosts); there the pair counts of
+ * the threads' next split are also checked. */
 #include "../dynamics_common/dem_harness.h"
 #include "sd_test.h"
 #include <slsdem/random.h>
@@ -93,39 +96,51 @@ static size_t trace_differ(const trace *a, const trace *b) {
   return differ;
 }
 
-/* The colliding bed (mixed: a third of the grains, drawn at random, of
- * 1.002 times the radius, so that pairs of three kinds follow each other in
- * the list): every step's report, then the state after 300 steps. */
-static trace run(int simd, int tangential, int clamp, int mixed, long long *contacts) {
-  dem_world w;
-  colliding_bed(&w, 24, 8, 25e-6, SD_DEM_HERTZ, tangential, 11);
-  if (mixed) { /* slightly larger, so that they still touch their neighbours */
-    double *radius = world_real(&w, "radius", 0);
-    for (size_t i = 0; i < w.p.set.n; i++) {
-      slsdem_rng rng;
-      slsdem_rng_init(&rng, 12, 0, i);
-      if (slsdem_rng_u01(&rng) < 1.0 / 3.0)
-        radius[i] *= 1.002;
-    }
+/* Mixed radii: a third of the grains, drawn at random, of 1.002 times the
+ * radius (slightly larger, so that they still touch their neighbours), so
+ * that pairs of three kinds follow each other in the list. */
+static void mix_radii(dem_world *w, uint64_t seed) {
+  double *radius = world_real(w, "radius", 0);
+  for (size_t i = 0; i < w->p.set.n; i++) {
+    slsdem_rng rng;
+    slsdem_rng_init(&rng, seed, 0, i);
+    if (slsdem_rng_u01(&rng) < 1.0 / 3.0)
+      radius[i] *= 1.002;
   }
-  w.model.simd = simd;
-  w.model.clamp = clamp;
+}
+
+/* 300 steps of the colliding bed w at its stable step: every step's report
+ * into t, then the state; the contact-steps summed. */
+static long long run_steps(dem_world *w, int energies, trace *t) {
   sd_dem_arrays arr;
-  world_arrays(&w, &arr);
-  double dt = sd_dem_stable_dt(&w.model, &arr, 1.0, 0.01, 0.2);
+  world_arrays(w, &arr);
+  double dt = sd_dem_stable_dt(&w->model, &arr, 1.0, 0.01, 0.2);
   sd_dem_report rep;
   memset(&rep, 0, sizeof rep);
-  trace t = {NULL, 0, 0};
-  *contacts = 0;
+  long long contacts = 0;
   for (int s = 0; s < 300; s++) {
-    if (world_step(&w, dt, 1, &rep) != 0) {
+    if (world_step(w, dt, energies, &rep) != 0) {
       CHECK(!"a step failed");
       break;
     }
-    trace_report(&t, &rep);
-    *contacts += rep.contacts;
+    trace_report(t, &rep);
+    contacts += rep.contacts;
   }
-  trace_state(&t, &w);
+  trace_state(t, w);
+  return contacts;
+}
+
+/* The colliding bed (mixed: mix_radii): every step's report, then the state
+ * after 300 steps. */
+static trace run(int simd, int tangential, int clamp, int mixed, long long *contacts) {
+  dem_world w;
+  colliding_bed(&w, 24, 8, 25e-6, SD_DEM_HERTZ, tangential, 11);
+  if (mixed)
+    mix_radii(&w, 12);
+  w.model.simd = simd;
+  w.model.clamp = clamp;
+  trace t = {NULL, 0, 0};
+  *contacts = run_steps(&w, 1, &t);
   world_free(&w);
   return t;
 }
@@ -176,6 +191,71 @@ static trace run_landing(int simd, long long *coasting, size_t *frozen) {
   return t;
 }
 
+/* The colliding bed of 9216 grains (mixed: as in run) on two threads that own
+ * their rows (sd_dem_owned), the rows reused (so the shared partners are read
+ * from their ghosts), no energies (a step that takes them is not threaded):
+ * every step's report, the state and springs after 300 steps; and the last
+ * step's pair counts per owner block (the threads' next split) checked. */
+static trace run_owned(int simd, int mixed, unsigned long long *ghost_steps) {
+  dem_world w;
+  colliding_bed(&w, 24, 16, 25e-6, SD_DEM_HERTZ, 1, 7);
+  if (mixed)
+    mix_radii(&w, 13);
+  w.model.simd = simd;
+  w.model.threads = 2;
+  w.continuous = 1;
+  trace t = {NULL, 0, 0};
+  (void)run_steps(&w, 0, &t);
+  sd_dem_arrays arr;
+  world_arrays(&w, &arr);
+  const sd_dem_owned *o = &w.scratch.owned;
+  CHECK(o->version != 0 && o->threads == 2); /* the threads owned their rows */
+  /* the last step's count per owner block, against the one made from the
+   * threads' lists: each entry counts for the block of its own row (no pair
+   * is skipped in this bed). Not compared between runs: which pairs two
+   * threads share follows the split, made from measured times. */
+  const size_t n_blocks = o->bounds ? o->bounds[o->threads] : 0;
+  CHECK(n_blocks > 0 && !arr.coast && !arr.frozen);
+  double *count = calloc(n_blocks ? n_blocks : 1, sizeof *count);
+  for (size_t e = 0; count && e < o->start[o->threads]; e++) {
+    size_t q = (size_t)(o->entries[e] >> 2);
+    size_t row = (o->entries[e] & 1u) ? (size_t)arr.pairs[q].i : (size_t)arr.pairs[q].j;
+    count[row >> SD_DEM_OWNER_SHIFT] += 1.0;
+  }
+  size_t wrong = 0;
+  for (size_t c = 0; count && c < n_blocks; c++)
+    wrong += count[c] != o->block_step_cost[c];
+  CHECK(count && wrong == 0);
+  free(count);
+  *ghost_steps = (unsigned long long)o->ghost_steps;
+  world_free(&w);
+  return t;
+}
+
+static int compare_owned(void) {
+  int compared = 0;
+  for (int mixed = 0; mixed < 2; mixed++) {
+    unsigned long long g0;
+    trace base = run_owned(SD_DEM_SIMD_BASELINE, mixed, &g0);
+    for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
+      if (simd == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(simd))
+        continue;
+      unsigned long long g;
+      trace t = run_owned(simd, mixed, &g);
+      size_t differ = trace_differ(&base, &t);
+      printf("two threads owning their rows, mixed %d: %s against baseline: %zu of %zu values "
+             "differ (ghosts read in %llu of 300 steps)\n",
+             mixed, simd_names[simd], differ, base.n, g);
+      CHECK(differ == 0);
+      CHECK(g == g0 && g > 150);
+      compared++;
+      free(t.v);
+    }
+    free(base.v);
+  }
+  return compared;
+}
+
 static int compare_landing(void) {
   size_t f0;
   long long c0;
@@ -202,7 +282,7 @@ static int compare_landing(void) {
 }
 
 int main(void) {
-  int compared = compare_landing();
+  int compared = compare_landing() + compare_owned();
   /* the four kernels, and the mixed radii with the widest */
   for (int variant = 0; variant < 5; variant++) {
     const int tangential = variant < 4 ? variant < 2 : 1,
