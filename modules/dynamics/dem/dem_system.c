@@ -102,6 +102,7 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->finish_seconds);
   free(o->ghost_rows);
   free(o->entry_slot);
+  free(o->entry_pairs);
   free(o->ghost);
   free(s->acc_prev);
   free(s->acc_now);
@@ -1104,6 +1105,9 @@ typedef struct pair_sink {
    * the rows), entry_slot[e] the slot of entry e's partner */
   const double *ghost;
   const size_t *entry_slot;
+  /* owner mode: each entry's rows (sd_dem_owned.entry_pairs; NULL: from
+   * the pair list, through the entry's q) */
+  const slsdem_pair *entry_pairs;
 } pair_sink;
 
 /* The new spring of pair q: in place when this thread alone reads it (side
@@ -1738,6 +1742,8 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
     rc = room((void **)&o->entries, o->start[nt], sizeof(uint64_t));
     if (!rc)
       rc = room((void **)&o->entry_slot, o->start[nt], sizeof(size_t));
+    if (!rc)
+      rc = room((void **)&o->entry_pairs, o->start[nt], sizeof(slsdem_pair));
     o->cap_entries = rc ? 0 : o->start[nt];
   }
   if (!rc && o->cap_defer < o->defer_start[nt]) {
@@ -1757,9 +1763,12 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
     size_t ti = owner[(size_t)a->pairs[q].i >> OWNER_SHIFT];
     size_t tj = owner[(size_t)a->pairs[q].j >> OWNER_SHIFT];
     if (ti == tj) {
+      o->entry_pairs[o->defer_n[ti]] = a->pairs[q];
       o->entries[o->defer_n[ti]++] = ((uint64_t)q << 2) | 3u;
     } else {
+      o->entry_pairs[o->defer_n[ti]] = a->pairs[q];
       o->entries[o->defer_n[ti]++] = ((uint64_t)q << 2) | 1u;
+      o->entry_pairs[o->defer_n[tj]] = a->pairs[q];
       o->entries[o->defer_n[tj]++] = ((uint64_t)q << 2) | 2u;
     }
   }
@@ -2329,6 +2338,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
     uint64_t ii[8], jj[8], qq[8];
     unsigned char sides[8];
     unsigned skip = 0, ghosts = 0;  /* lanes whose partner is a ghost */
+    unsigned shared = 0;            /* lanes of a pair shared with another thread */
     for (int l = cnt; l < 8; l++) { /* past the range: lanes that read a zero row */
       pi[l] = pj[l] = zero_row;
       ii[l] = jj[l] = qq[l] = 0;
@@ -2338,10 +2348,11 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
       const size_t el = e + (size_t)l;
       const size_t q = owned ? (size_t)(list[el] >> 2) : el;
       const unsigned side = owned ? (unsigned)(list[el] & 3u) : 3u;
-      size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+      /* an owner list's rows in entry order: no load through q */
+      const slsdem_pair *rows = owned ? sink->entry_pairs : a->pairs;
+      size_t i = (size_t)rows[el].i, j = (size_t)rows[el].j;
       if (el + PREFETCH_AHEAD < q1) { /* both lines of the row */
-        const size_t qa = owned ? (size_t)(list[el + PREFETCH_AHEAD] >> 2) : el + PREFETCH_AHEAD;
-        const double *pa = P + PK * (size_t)a->pairs[qa].j;
+        const double *pa = P + PK * (size_t)rows[el + PREFETCH_AHEAD].j;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
       }
@@ -2357,6 +2368,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
       jj[l] = j;
       qq[l] = q;
       sides[l] = (unsigned char)side;
+      shared |= (side != 3u) << l;
       if (owned && block_cost)
         tally_add(&tally, block_cost, i, j, side, (int)sk);
       if (owned && sink->ghost && side != 3u && !sk) { /* the partner's copy */
@@ -2369,6 +2381,15 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
       }
     }
     skipped += (size_t)__builtin_popcount(skip);
+    /* the springs of the eight at one place: pairs [e, e + 8), or in an
+     * owner list, when the eight are one thread's alone and their pairs
+     * follow each other (entries keep the list's order: often so) */
+    size_t spring0 = e;
+    int springs_run = 1;
+    if (owned) {
+      spring0 = (size_t)qq[0];
+      springs_run = !shared && (size_t)qq[cnt - 1] - spring0 == (size_t)(cnt - 1);
+    }
     const __mmask8 act = (__mmask8)(live & ~skip);
     if (!act)
       continue;
@@ -2403,15 +2424,15 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
                   rvz = _mm512_sub_pd(vi[2], vj[2]);
     if (apart) {
       const __mmask8 lost = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, rs2, _CMP_GE_OQ));
-      if (hist_on && lost && owned) { /* contact lost: spring released */
+      if (hist_on && lost && !springs_run) { /* contact lost: spring released */
         for (unsigned left = lost; left; left &= left - 1u) {
           int l = __builtin_ctz(left);
           spring_store(a, sink, (size_t)qq[l], sides[l], 0.0, 0.0, 0.0);
         }
       } else if (hist_on && lost) {
-        _mm512_mask_storeu_pd(a->hx + e, lost, zero);
-        _mm512_mask_storeu_pd(a->hy + e, lost, zero);
-        _mm512_mask_storeu_pd(a->hz + e, lost, zero);
+        _mm512_mask_storeu_pd(a->hx + spring0, lost, zero);
+        _mm512_mask_storeu_pd(a->hy + spring0, lost, zero);
+        _mm512_mask_storeu_pd(a->hz + spring0, lost, zero);
       }
       const __mmask8 away = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, zero, _CMP_GT_OQ));
       if (away) {
@@ -2493,7 +2514,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
         compress_store8(b->wi[c] + k, touch, vi[3 + c]);
         compress_store8(b->wj[c] + k, touch, vj[3 + c]);
       }
-    if (hist_on && owned) { /* the springs of the listed pairs, not of [e, e + 8) */
+    if (hist_on && !springs_run) { /* the springs of the listed pairs, one by one */
       int t = k;
       for (unsigned left = touch; left; left &= left - 1u, t++) {
         size_t q = (size_t)qq[__builtin_ctz(left)];
@@ -2502,9 +2523,9 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
         b->hz[t] = a->hz[q];
       }
     } else if (hist_on) {
-      compress_store8(b->hx + k, touch, _mm512_maskz_loadu_pd(live, a->hx + e));
-      compress_store8(b->hy + k, touch, _mm512_maskz_loadu_pd(live, a->hy + e));
-      compress_store8(b->hz + k, touch, _mm512_maskz_loadu_pd(live, a->hz + e));
+      compress_store8(b->hx + k, touch, _mm512_maskz_loadu_pd(live, a->hx + spring0));
+      compress_store8(b->hy + k, touch, _mm512_maskz_loadu_pd(live, a->hy + spring0));
+      compress_store8(b->hz + k, touch, _mm512_maskz_loadu_pd(live, a->hz + spring0));
     }
     if (hist_on) {
       /* the half-step velocities from the rows (row_prepare), the spins from the fields */
@@ -2802,7 +2823,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       local.horizon = horizon;
       if (blocked) {
         contact_block b;
-        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL};
+        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
         /* each pair has its own slot: who computes it does not change the bits */
         for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
@@ -2845,7 +2866,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         pair_e += pe[q];
   } else if (blocked) {
     contact_block b;
-    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
+    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
 #ifdef SD_DEM_DISPATCH
     if (kernel == contact_block_avx512)
       (void)hertz_pairs8(m, a, P, NULL, 0, np, dt_hist, rot, &b, &sink, &st, NULL);
@@ -2913,7 +2934,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
                           o->defer_h + 3 * o->defer_start[t],
                           0,
                           ghosts_fresh ? o->ghost : NULL,
-                          o->entry_slot};
+                          o->entry_slot,
+                          o->entry_pairs};
         double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           step_cost[c] = 0.0;
@@ -3189,7 +3211,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
    * rate accumulators; the fast ones listed for the sub-steps */
   const contact_block_fn block_fn = contact_block_select(m);
   contact_block b;
-  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
+  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
   hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, &mr);
   const double pair_e = sink.energy;
 
@@ -3244,7 +3266,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     }
     /* the fast pairs in blocks, as the step's pair loop, marking only */
     long long counted = fast.contacts; /* a contact counts once per step, at its start */
-    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL};
+    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
     (void)hertz_pairs(m, a, P, fq, 0, nq, h, rot, block_fn, &b, &fsink, &fast, NULL, &inner);
     fast.contacts = counted;
     for (size_t k = 0; k < n_fine; k++) {

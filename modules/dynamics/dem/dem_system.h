@@ -116,22 +116,23 @@ typedef struct sd_dem_arrays {
  * for their time. A split is made again after PRIOR_STEPS steps (a guess)
  * or RESPLIT_STEPS steps (measured), also within one list. */
 typedef struct sd_dem_owned {
-  uint64_t version;        /* the pair list these were made for (0: none) */
-  size_t n, np, threads;   /* and its rows, pairs, threads */
-  size_t *bounds;          /* threads + 1, in owner blocks */
-  size_t *start;           /* threads + 1: thread t's entries [start[t], start[t + 1]) */
-  uint64_t *entries;       /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
-  size_t *defer_start;     /* threads + 1: room for the springs thread t defers */
-  size_t *defer_n;         /* threads: springs deferred in this step */
-  size_t *defer_q;         /* pair of each deferred spring */
-  double *defer_h;         /* 3 per deferred spring */
-  double *block_pair_cost; /* per owner block: pair time (s) summed since the last split */
-  double *block_step_cost; /* per owner block: this step's count (pairs read, skips 1/4) */
-  double *share_cost;      /* threads: the cost the split gave each range */
-  double block_cost_max;   /* the largest block cost the split was made from */
-  int from_prior;          /* the split is from pair counts, not from measured costs */
-  size_t split_steps;      /* steps made with this split (a list may have several) */
-  double *pair_seconds;    /* threads: the last step's pair time of each range (s) */
+  uint64_t version;         /* the pair list these were made for (0: none) */
+  size_t n, np, threads;    /* and its rows, pairs, threads */
+  size_t *bounds;           /* threads + 1, in owner blocks */
+  size_t *start;            /* threads + 1: thread t's entries [start[t], start[t + 1]) */
+  uint64_t *entries;        /* 4 q + sides: 1 the pair's i is the thread's, 2 its j */
+  slsdem_pair *entry_pairs; /* per entry: its pair's rows (i, j), read in entry order */
+  size_t *defer_start;      /* threads + 1: room for the springs thread t defers */
+  size_t *defer_n;          /* threads: springs deferred in this step */
+  size_t *defer_q;          /* pair of each deferred spring */
+  double *defer_h;          /* 3 per deferred spring */
+  double *block_pair_cost;  /* per owner block: pair time (s) summed since the last split */
+  double *block_step_cost;  /* per owner block: this step's count (pairs read, skips 1/4) */
+  double *share_cost;       /* threads: the cost the split gave each range */
+  double block_cost_max;    /* the largest block cost the split was made from */
+  int from_prior;           /* the split is from pair counts, not from measured costs */
+  size_t split_steps;       /* steps made with this split (a list may have several) */
+  double *pair_seconds;     /* threads: the last step's pair time of each range (s) */
   /* over all threaded steps: the slowest range's pair time and the mean
    * range's, summed (s): their ratio is the pairs' balance (1: no wait) */
   double pair_seconds_slowest, pair_seconds_mean;
