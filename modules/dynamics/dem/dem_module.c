@@ -88,9 +88,15 @@ static const slsdem_param_spec dem_params[] = {
      "spring-dashpot"},
     {"simd", SLSDEM_PARAM_CHOICE, "auto", 0, 0, 0, "auto|avx512|avx2|baseline", NULL,
      "vector instructions of the contact kernel, of the pair loop (eight pairs at a time with "
-     "avx512, on one thread or on threads that own their rows) and of the pass after it (eight grains at a time with avx512): "
+     "avx512, on one thread or on threads that own their rows) and of the pass after it (eight "
+     "grains at a time with avx512): "
      "auto takes the widest this CPU has; the others force one (for benchmarks and tests). "
      "Every choice gives the same bits"},
+    {"ghosts", SLSDEM_PARAM_BOOL, "false", 0, 0, 0, NULL, NULL,
+     "threads that own their rows copy the partners they share into one buffer at the end of "
+     "each step, and read them there: it paid where a cache line took long to cross between "
+     "the CPUs with the scalar pair loop, not with the eight-pair loop (docs/"
+     "performance-dynamics.md); the same bits either way"},
     {"clamp_tensile", SLSDEM_PARAM_BOOL, "true", 0, 0, 0, NULL, NULL,
      "set a tensile (attractive) normal force to zero: no cohesion"},
     {"tangential", SLSDEM_PARAM_BOOL, "true", 0, 0, 0, NULL, NULL,
@@ -258,6 +264,7 @@ static int dem_create(const slsdem_host *host, void **self) {
       return SLSDEM_ERR_INVALID;
     }
   }
+  md->ghosts = host->param_bool(ctx, "ghosts");
   md->tangential = host->param_bool(ctx, "tangential");
   md->rolling = host->param_bool(ctx, "rolling");
   md->linear_k = host->param_real(ctx, "linear_stiffness");

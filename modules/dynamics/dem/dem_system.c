@@ -1659,7 +1659,7 @@ static void pack_ghosts(sd_dem_owned *o, const sd_dem_arrays *a, const double *P
  * summed over the steps since the last split), then each pair listed, in
  * list order, for the thread of its i and for the thread of its j. Returns 0
  * or SLSDEM_ERR_NOMEM. */
-static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
+static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt, int ghosts) {
   sd_dem_owned *o = &s->owned;
   size_t n = a->n, np = a->n_pairs;
   const size_t n_blocks = (n + ((size_t)1 << OWNER_SHIFT) - 1) >> OWNER_SHIFT;
@@ -1775,7 +1775,8 @@ static int owned_lists(sd_dem_scratch *s, const sd_dem_arrays *a, size_t nt) {
   for (size_t t = 0; t < nt; t++)
     o->defer_n[t] = 0;
   free(owner);
-  if ((rc = ghost_slots(o, a, nt)) != 0)
+  o->n_ghosts = 0;
+  if (ghosts && (rc = ghost_slots(o, a, nt)) != 0)
     return rc;
   o->made++;
   o->version = a->pairs_version;
@@ -2792,7 +2793,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         (rc = work_table(&s->pair_work, &s->cap_pair_work, &s->pair_work_for, n_pchunks, np)) != 0)
       return rc;
     if (owner_mode) {
-      if ((rc = owned_lists(s, a, (size_t)nthreads)) != 0)
+      if ((rc = owned_lists(s, a, (size_t)nthreads, m->ghosts)) != 0)
         return rc;
       /* the pass after the pairs has its own shares: its work and the pairs'
        * lie in different rows, and a barrier separates the two */
@@ -2917,7 +2918,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     const int hist_on = a->hx != NULL;
     /* ghosts packed by the last step for these very lists, over rows it
      * left as they are */
-    const int ghosts_fresh = reuse && ghosts_for != 0 && ghosts_for == o->made;
+    const int ghosts_fresh = m->ghosts && reuse && ghosts_for != 0 && ghosts_for == o->made;
 #pragma omp parallel num_threads(nthreads)
     {
       step_stats local;
@@ -2989,12 +2990,12 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         }
         /* the rows just finished are in this core's cache: their ghosts for
          * the next step's pairs */
-        if (row_bounds[t] < row_bounds[t + 1])
+        if (m->ghosts && row_bounds[t] < row_bounds[t + 1])
           pack_ghosts(o, a, P, row_bounds[t] * ROW_CHUNK, chunk_end(row_bounds[t + 1] - 1, n), rot);
         o->finish_seconds[t] = share;
       }
     }
-    o->ghost_made = o->made;
+    o->ghost_made = m->ghosts ? o->made : 0;
     o->ghost_steps += (uint64_t)ghosts_fresh;
     /* the wait at the region's end, for the balance metric */
     add_balance(o->finish_seconds, (size_t)nthreads, &o->finish_seconds_slowest,

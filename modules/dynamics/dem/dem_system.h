@@ -45,7 +45,10 @@ typedef struct sd_dem_model {
   int tangential; /* tangential spring with history and Coulomb friction */
   int rolling;    /* rolling resistance torque */
   int rotation;   /* angular velocities integrated (tangential or rolling) */
-  int threads;    /* OpenMP threads for the pair and particle loops (>= 1) */
+  /* threads that own their rows copy the partners they share into ghost
+   * slots at the end of each step (sd_dem_owned); the same bits either way */
+  int ghosts;
+  int threads; /* OpenMP threads for the pair and particle loops (>= 1) */
   double gravity[3];
   double lo[3], hi[3], length[3];
   int periodic[3], wall[3];                   /* neither: open */

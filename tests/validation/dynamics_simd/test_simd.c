@@ -196,13 +196,14 @@ static trace run_landing(int simd, long long *coasting, size_t *frozen) {
  * from their ghosts), no energies (a step that takes them is not threaded):
  * every step's report, the state and springs after 300 steps; and the last
  * step's pair counts per owner block (the threads' next split) checked. */
-static trace run_owned(int simd, int mixed, unsigned long long *ghost_steps) {
+static trace run_owned(int simd, int mixed, int ghosts, unsigned long long *ghost_steps) {
   dem_world w;
   colliding_bed(&w, 24, 16, 25e-6, SD_DEM_HERTZ, 1, 7);
   if (mixed)
     mix_radii(&w, 13);
   w.model.simd = simd;
   w.model.threads = 2;
+  w.model.ghosts = ghosts;
   w.continuous = 1;
   trace t = {NULL, 0, 0};
   (void)run_steps(&w, 0, &t);
@@ -234,25 +235,39 @@ static trace run_owned(int simd, int mixed, unsigned long long *ghost_steps) {
 
 static int compare_owned(void) {
   int compared = 0;
-  for (int mixed = 0; mixed < 2; mixed++) {
+  trace with_ghosts = {NULL, 0, 0}; /* the monodisperse baseline with ghosts */
+  /* with the ghosts (monodisperse and mixed radii), and without */
+  for (int variant = 0; variant < 3; variant++) {
+    const int mixed = variant == 1, ghosts = variant < 2;
     unsigned long long g0;
-    trace base = run_owned(SD_DEM_SIMD_BASELINE, mixed, &g0);
+    trace base = run_owned(SD_DEM_SIMD_BASELINE, mixed, ghosts, &g0);
     for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
       if (simd == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(simd))
         continue;
       unsigned long long g;
-      trace t = run_owned(simd, mixed, &g);
+      trace t = run_owned(simd, mixed, ghosts, &g);
       size_t differ = trace_differ(&base, &t);
-      printf("two threads owning their rows, mixed %d: %s against baseline: %zu of %zu values "
-             "differ (ghosts read in %llu of 300 steps)\n",
-             mixed, simd_names[simd], differ, base.n, g);
+      printf("two threads owning their rows, mixed %d, ghosts %d: %s against baseline: %zu of %zu "
+             "values differ (ghosts read in %llu of 300 steps)\n",
+             mixed, ghosts, simd_names[simd], differ, base.n, g);
       CHECK(differ == 0);
-      CHECK(g == g0 && g > 150);
+      CHECK(g == g0 && (ghosts ? g > 150 : g == 0));
       compared++;
       free(t.v);
     }
-    free(base.v);
+    if (variant == 2) { /* the ghosts change no bit */
+      size_t differ = trace_differ(&with_ghosts, &base);
+      printf("two threads owning their rows: without ghosts against with: %zu of %zu values "
+             "differ\n",
+             differ, base.n);
+      CHECK(differ == 0);
+    }
+    if (variant == 0)
+      with_ghosts = base;
+    else
+      free(base.v);
   }
+  free(with_ghosts.v);
   return compared;
 }
 

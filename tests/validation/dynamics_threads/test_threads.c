@@ -27,6 +27,7 @@ static void run(int threads, int continuous, int law, int slots, size_t *n_out, 
   dem_world w;
   colliding_bed(&w, 24, 16, 25e-6, (sd_dem_law)law, 1, 7);
   w.model.threads = threads;
+  w.model.ghosts = 1; /* the shared partners from their copies (the module's ghosts: true) */
   w.continuous = continuous;
   w.no_pairs_version = slots;
   size_t n = w.p.set.n;
