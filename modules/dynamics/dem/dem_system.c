@@ -1105,8 +1105,8 @@ typedef struct pair_sink {
    * the rows), entry_slot[e] the slot of entry e's partner */
   const double *ghost;
   const size_t *entry_slot;
-  /* owner mode: each entry's rows (sd_dem_owned.entry_pairs; NULL: from
-   * the pair list, through the entry's q) */
+  /* owner mode: each entry's rows (sd_dem_owned.entry_pairs), which the
+   * eight-pair loop reads; the scalar loop takes them through the entry's q */
   const slsdem_pair *entry_pairs;
 } pair_sink;
 
