@@ -2338,7 +2338,7 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
     const double *pi[8], *pj[8];
     uint64_t ii[8], jj[8], qq[8];
     unsigned char sides[8];
-    unsigned skip = 0, ghosts = 0;  /* lanes whose partner is a ghost */
+    unsigned skip = 0;
     unsigned shared = 0;            /* lanes of a pair shared with another thread */
     for (int l = cnt; l < 8; l++) { /* past the range: lanes that read a zero row */
       pi[l] = pj[l] = zero_row;
@@ -2367,20 +2367,23 @@ hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, cons
       pj[l] = sk ? zero_row : P + PK * j;
       ii[l] = i;
       jj[l] = j;
+      if (!owned)
+        continue;
       qq[l] = q;
       sides[l] = (unsigned char)side;
       shared |= (side != 3u) << l;
-      if (owned && block_cost)
+      if (block_cost)
         tally_add(&tally, block_cost, i, j, side, (int)sk);
-      if (owned && sink->ghost && side != 3u && !sk) { /* the partner's copy */
+      if (sink->ghost && side != 3u && !sk) { /* the partner's copy */
         const double *g = sink->ghost + SD_DEM_GHOST_DOUBLES * sink->entry_slot[el];
         if (side == 1u)
           pj[l] = g;
         else
           pi[l] = g;
-        ghosts |= 1u << l;
       }
     }
+    /* lanes whose partner is a ghost: the shared ones read, when there are ghosts */
+    const unsigned ghosts = owned && sink->ghost ? shared & ~skip : 0u;
     skipped += (size_t)__builtin_popcount(skip);
     /* the springs of the eight at one place: pairs [e, e + 8), or in an
      * owner list, when the eight are one thread's alone and their pairs
