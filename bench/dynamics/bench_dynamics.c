@@ -1,8 +1,11 @@
 /* dynamics.dem kernel benchmarks. Usage:
- *   bench_dynamics throughput [steps] [1]  particle-steps/s, 1 thread and all threads, bytes per
+ *   bench_dynamics throughput [steps] [1|all] [simd]
+ *                                       particle-steps/s, 1 thread and all threads, bytes per
  *                                       particle: 16000 and 64000 PA12 spheres of 50 um in a
  *                                       resting simple-cubic bed (6 contacts each, gravity,
- *                                       friction 0.5), median of 5 runs ("1": one thread only)
+ *                                       friction 0.5), median of 5 runs ("1": one thread only;
+ *                                       simd: auto, baseline, avx2 or avx512, as the module's
+ *                                       parameter, auto by default)
  *   bench_dynamics packing [n] [R]      pour and settle n (5000) spheres, mu = 0 and 0.5:
  *                                       bulk packing fraction (the 5000 case of the test);
  *                                       R >= 2: multi-rate steps of R sub-steps
@@ -67,16 +70,17 @@ static void lattice_bed(dem_world *w, int nx, int nz, double friction) {
         world_add(w, (i + 0.5) * a, (j + 0.5) * a, r * 0.999 + k * a, r, 0);
 }
 
-static void throughput(long steps, int only_one) {
+static void throughput(long steps, int only_one, int simd) {
   int threads_all = 1;
 #ifdef _OPENMP
   threads_all = omp_get_max_threads();
 #endif
   if (only_one)
     threads_all = 1;
+  static const char *simd_names[] = {"auto", "baseline", "avx2", "avx512"};
   printf("dynamics.dem kernel, PA12 d = 50 um, Hertz-Tsuji e = 0.5, friction 0.5, resting "
-         "simple-cubic bed, dt = 0.01 t_c(1 m/s); %ld steps, median of 5\n",
-         steps);
+         "simple-cubic bed, dt = 0.01 t_c(1 m/s); %ld steps, median of 5, simd %s\n",
+         steps, simd_names[simd]);
   printf("%9s %8s | %14s %14s %14s | %10s %10s %10s\n", "particles", "threads", "p-steps/s",
          "per thread", "per CPU-s", "B/particle", "pairs/p", "builds");
   const int shapes[2][2] = {{20, 40}, {40, 40}};
@@ -93,6 +97,7 @@ static void throughput(long steps, int only_one) {
         dem_world w;
         lattice_bed(&w, shapes[s][0], shapes[s][1], 0.5);
         w.model.threads = threads;
+        w.model.simd = simd;
         w.continuous = 1; /* as the module's sub-steps: nothing else writes between steps */
         sd_dem_arrays a;
         world_arrays(&w, &a);
@@ -234,18 +239,30 @@ static void free_flight(long steps) {
 
 int main(int argc, char **argv) {
   const char *mode = argc > 1 ? argv[1] : "throughput";
-  if (!strcmp(mode, "throughput"))
-    throughput(argc > 2 ? atol(argv[2]) : 1000, argc > 3 && !strcmp(argv[3], "1"));
-  else if (!strcmp(mode, "packing"))
+  if (!strcmp(mode, "throughput")) {
+    const char *simd_name = argc > 4 ? argv[4] : "auto";
+    const int simd = !strcmp(simd_name, "baseline") ? SD_DEM_SIMD_BASELINE
+                     : !strcmp(simd_name, "avx2")   ? SD_DEM_SIMD_AVX2
+                     : !strcmp(simd_name, "avx512") ? SD_DEM_SIMD_AVX512
+                     : !strcmp(simd_name, "auto")   ? SD_DEM_SIMD_AUTO
+                                                    : -1;
+    if (simd < 0 || !sd_dem_simd_supported(simd)) {
+      fprintf(stderr,
+              "bench_dynamics throughput: simd '%s' is not one of auto, baseline, avx2, avx512 "
+              "that this CPU and build have\n",
+              simd_name);
+      return 2;
+    }
+    throughput(argc > 2 ? atol(argv[2]) : 1000, argc > 3 && !strcmp(argv[3], "1"), simd);
+  } else if (!strcmp(mode, "packing"))
     packing(argc > 2 ? (size_t)atol(argv[2]) : 5000, argc > 3 ? atoi(argv[3]) : 1);
   else if (!strcmp(mode, "free"))
     free_flight(argc > 2 ? atol(argv[2]) : 2000);
   else if (!strcmp(mode, "freeze"))
     freeze(argc > 2 ? (size_t)atol(argv[2]) : 5000);
   else {
-    fprintf(
-        stderr,
-        "usage: bench_dynamics throughput [steps] | packing [n] [R] | freeze [n] | free [steps]\n");
+    fprintf(stderr, "usage: bench_dynamics throughput [steps] [1|all] [simd] | packing [n] [R] | "
+                    "freeze [n] | free [steps]\n");
     return 2;
   }
   return 0;

@@ -1832,7 +1832,7 @@ typedef struct finish_ctx {
   const rate_ctx *mr;
   double rho_prev, rho, dt_fine;
   double pre_horizon; /* of the walls noted for the next step (next_horizon) */
-  int rows8;          /* plain rows eight at a time (finish8_avx512) */
+  int lanes; /* plain rows eight (finish8_avx512) or four (finish4_avx2) at a time; 0: one */
 } finish_ctx;
 
 /* What a prepared row's walls tell the next step's classes: a wall contact
@@ -1884,11 +1884,77 @@ __attribute__((target("avx512f,avx512dq"))) static inline void transpose8(__m512
 /* fpclass: NaN (quiet, signalling) and both infinities (an immediate) */
 enum { FPCLASS_NONFINITE = 0x99 };
 
-/* Lane k of what finish_rows adds for row i0 + k, in row order (sums_add). */
+/* What a wide finishing pass (finish8_body, finish4_body) leaves to the
+ * scalar code, lane k for row i0 + k: the sums finish_rows adds in row order
+ * (sums_add), the rows in free flight (first: marked 1), frozen and touching
+ * a wall, and the walls' approach to note. */
 typedef struct lanes8 {
   double ke[8], ke_spin[8], v2[8], drift2[8], gpe[8], fratio[8];
-  __mmask8 bad;
+  unsigned bad, flying, first, still, touch;
+  unsigned note[3][2];
+  double overlap[3][2][8], speed[3][8];
 } lanes8;
+
+/* The lanes' sums, row by row (sums_add; a frozen row adds only its
+ * potential energy, -= m (g . x) as finish_rows: the same bits). */
+static inline void lanes_sums(pass_sums *sum, const lanes8 *L, int nl, int frozen_lanes,
+                              int energies) {
+  for (int k = 0; k < nl; k++) {
+    if (frozen_lanes && (L->still >> k & 1u)) {
+      if (energies)
+        sum->gpe += L->gpe[k];
+      continue;
+    }
+    row_sums rs = {L->ke[k],     L->ke_spin[k],          L->v2[k], L->drift2[k], L->gpe[k],
+                   L->fratio[k], (int)(L->bad >> k & 1u)};
+    sums_add(sum, rs);
+  }
+}
+
+/* Rows of the lanes in `wrap` off a periodic side: wrapped by the scalar
+ * expression. */
+static inline void lanes_wrap(const sd_dem_model *m, double *pos[3], unsigned wrap, int nl) {
+  for (int k = 0; k < nl; k++)
+    if (wrap >> k & 1u)
+      for (int c = 0; c < 3; c++) {
+        double x = pos[c][k];
+        if (m->periodic[c] && (x < m->lo[c] || x >= m->hi[c])) {
+          x -= m->length[c] * floor((x - m->lo[c]) / m->length[c]);
+          if (x >= m->hi[c])
+            x = m->lo[c];
+          pos[c][k] = x;
+        }
+      }
+}
+
+/* The lanes' counts and marks; a row on a wall is prepared anew by the
+ * scalar code (its walls noted there), the others' walls are noted. */
+static inline void lanes_finish(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, int nl,
+                                const lanes8 *L, double h, int rot, double *P, double *F,
+                                row_inertia *memo, chunk_sums *out) {
+  uint8_t *coast = a->coast ? a->coast + i0 : NULL;
+  step_stats *pre = &out->pre;
+  out->coasting += (size_t)__builtin_popcount(L->flying);
+  out->moving += (size_t)nl - (size_t)__builtin_popcount(L->still);
+  for (int k = 0; k < nl; k++) {
+    size_t i = i0 + (size_t)k;
+    if (L->first >> k & 1u)
+      coast[k] = 2;
+    if (L->touch >> k & 1u) {    /* the whole row anew, its walls noted there */
+      if (L->flying >> k & 1u) { /* on a wall after all: the next step takes it in full */
+        coast[k] = 0;
+        out->pre_breaks++;
+      }
+      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, pre, memo);
+      continue;
+    }
+    for (int ax = 0; ax < 3; ax++)
+      for (int side = 0; side < 2; side++)
+        if (m->wall[ax] && (L->note[ax][side] >> k & 1u))
+          note_wall_approach(pre, L->overlap[ax][side][k],
+                             side == 0 ? -L->speed[ax][k] : L->speed[ax][k]);
+  }
+}
 
 /* finish_rows for the eight rows [i0, i0 + 8) (in free flight, frozen or
  * neither), all of the memo's inertia, in one rate, without a blade: the
@@ -2018,29 +2084,11 @@ finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
     }
   } else
     _mm512_storeu_pd(L.ke_spin, _mm512_setzero_pd());
-  for (int k = 0; k < 8; k++) { /* sums_add, row by row */
-    if (frozen_lanes && (still >> k & 1u)) {
-      if (energies)
-        sum->gpe += L.gpe[k]; /* -= m (g . x), as finish_rows: the same bits */
-      continue;
-    }
-    row_sums rs = {L.ke[k],     L.ke_spin[k],          L.v2[k], L.drift2[k], L.gpe[k],
-                   L.fratio[k], (int)(L.bad >> k & 1u)};
-    sums_add(sum, rs);
-  }
+  L.still = still;
+  lanes_sums(sum, &L, 8, frozen_lanes, energies);
   /* the next step's rows (particle_prepare, row_prepare); a row off a
    * periodic side is wrapped by the scalar code first */
-  for (int k = 0; k < 8; k++)
-    if (wrap >> k & 1u)
-      for (int c = 0; c < 3; c++) {
-        double x = pos[c][k];
-        if (m->periodic[c] && (x < m->lo[c] || x >= m->hi[c])) {
-          x -= m->length[c] * floor((x - m->lo[c]) / m->length[c]);
-          if (x >= m->hi[c])
-            x = m->lo[c];
-          pos[c][k] = x;
-        }
-      }
+  lanes_wrap(m, pos, wrap, 8);
   if (wrap)
     for (int c = 0; c < 3; c++)
       p[c] = _mm512_loadu_pd(pos[c]);
@@ -2055,16 +2103,15 @@ finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
    * note_wall_approach keeps: approach_v only grows) */
   __mmask8 touch = 0;
   __mmask8 note[3][2] = {{0, 0}, {0, 0}, {0, 0}};
-  double overlap[3][2][8], speed[3][8]; /* of the rows to note */
   for (int ax = 0; ax < 3; ax++) {
     if (!m->wall[ax])
       continue;
     __m512d gap[2] = {_mm512_sub_pd(r, _mm512_sub_pd(p[ax], _mm512_set1_pd(m->lo[ax]))),
                       _mm512_sub_pd(r, _mm512_sub_pd(_mm512_set1_pd(m->hi[ax]), p[ax]))};
-    _mm512_storeu_pd(speed[ax], vp[ax]);
+    _mm512_storeu_pd(L.speed[ax], vp[ax]);
     for (int side = 0; side < 2; side++) {
       __m512d delta = gap[side];
-      _mm512_storeu_pd(overlap[ax][side], delta);
+      _mm512_storeu_pd(L.overlap[ax][side], delta);
       __m512d towards = side == 0 ? _mm512_sub_pd(_mm512_setzero_pd(), vp[ax]) : vp[ax];
       touch |= _mm512_cmp_pd_mask(delta, _mm512_setzero_pd(), _CMP_GT_OQ);
       __mmask8 closing = _mm512_cmp_pd_mask(towards, _mm512_setzero_pd(), _CMP_GT_OQ);
@@ -2106,25 +2153,13 @@ finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
     _mm512_store_pd(pk + PK_VP, t1[k]);
     _mm512_mask_storeu_pd(fk, 0x3f, tf[k]);
   }
-  out->coasting += (size_t)__builtin_popcount((unsigned)flying);
-  out->moving += 8 - (size_t)__builtin_popcount((unsigned)still);
-  for (int k = 0; k < 8; k++) {
-    size_t i = i0 + (size_t)k;
-    if (first >> k & 1u)
-      coast[k] = 2;
-    if (touch >> k & 1u) {    /* the whole row anew, its walls noted there */
-      if (flying >> k & 1u) { /* on a wall after all: the next step takes it in full */
-        coast[k] = 0;
-        out->pre_breaks++;
-      }
-      out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, pre, memo);
-      continue;
-    }
-    for (int ax = 0; ax < 3; ax++)
-      for (int side = 0; side < 2; side++)
-        if (m->wall[ax] && (note[ax][side] >> k & 1u))
-          note_wall_approach(pre, overlap[ax][side][k], side == 0 ? -speed[ax][k] : speed[ax][k]);
-  }
+  L.flying = flying;
+  L.first = first;
+  L.touch = touch;
+  for (int ax = 0; ax < 3; ax++)
+    for (int side = 0; side < 2; side++)
+      L.note[ax][side] = note[ax][side];
+  lanes_finish(m, a, i0, 8, &L, h, rot, P, F, memo, out);
 }
 
 /* finish8_body, specialised: with frozen rows among the eight, or none. */
@@ -2143,11 +2178,252 @@ finish8_avx512(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, do
     finish8_body(m, a, i0, P, F, half_prev, h, dt, rot, energies, g_norm, memo, sum, out, 0);
 }
 
-/* Whether rows [i, i + 8) can take finish8_avx512: all of the memo's
- * radius and material. */
-static inline int plain8(const sd_dem_arrays *a, size_t i, const row_inertia *memo) {
+/* r[0..4) := its transpose, each r[k] four doubles. */
+__attribute__((target("avx2"))) static inline void transpose4(__m256d r[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  r[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+/* The lanes of bits (bit k: lane k) as a vector mask: all ones or zeros. */
+__attribute__((target("avx2"))) static inline __m256d lanes_of4(unsigned bits) {
+  const __m256i bit = _mm256_set_epi64x(8, 4, 2, 1);
+  return _mm256_castsi256_pd(
+      _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x((long long)bits), bit), bit));
+}
+
+/* Bit k: lane k of the mask. */
+__attribute__((target("avx2"))) static inline unsigned bits_of4(__m256d mask) {
+  return (unsigned)_mm256_movemask_pd(mask);
+}
+
+/* Lanes that hold NaN or an infinity. */
+__attribute__((target("avx2"))) static inline unsigned nonfinite4(__m256d x) {
+  const __m256d abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+  return bits_of4(_mm256_cmp_pd(abs, _mm256_set1_pd(INFINITY), _CMP_NLT_UQ));
+}
+
+/* finish8_body for four rows [i0, i0 + 4) with AVX2 (CPUs without AVX-512):
+ * the same operations in the same order, masks as vectors of lanes, so the
+ * same bits as kick_drift and particle_prepare on each row. */
+__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
+finish4_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
+             double half_prev, double h, double dt, int rot, int energies, double g_norm,
+             row_inertia *memo, pass_sums *sum, chunk_sums *out, const int frozen_lanes) {
+  const row_inertia *in = memo;
+  step_stats *pre = &out->pre;
+  const __m256d mi = _mm256_set1_pd(in->m), im = _mm256_set1_pd(in->im),
+                ii = _mm256_set1_pd(in->ii), zero = _mm256_setzero_pd();
+  /* rows in free flight: force m g, no torque, stored at their first step
+   * (mark 1, then 2), spin kept, no packed row (finish_rows) */
+  unsigned flying = 0, first = 0;
+  uint8_t *coast = a->coast ? a->coast + i0 : NULL;
+  if (coast)
+    for (int k = 0; k < 4; k++) {
+      flying |= (unsigned)(coast[k] != 0) << k;
+      first |= (unsigned)(coast[k] == 1) << k;
+    }
+  /* frozen rows (not in free flight): force stored, motion zero, position
+   * kept, only their potential energy summed */
+  unsigned still = 0;
+  if (frozen_lanes)
+    for (int k = 0; k < 4; k++)
+      still |= (unsigned)(a->frozen[i0 + (size_t)k] != 0) << k;
+  still &= ~flying & 0xfu;
+  const __m256d fly = lanes_of4(flying), calm = lanes_of4(still);
+  /* fr[c]: component c of the four new forces and torques */
+  __m256d fr[8];
+  for (int k = 0; k < 4; k++) {
+    fr[k] = _mm256_loadu_pd(F + FK * (i0 + (size_t)k));
+    fr[4 + k] = _mm256_loadu_pd(F + FK * (i0 + (size_t)k) + 4);
+  }
+  transpose4(fr);
+  transpose4(fr + 4);
+  for (int c = 0; c < 3; c++) {
+    fr[c] = _mm256_blendv_pd(fr[c], _mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[c])), fly);
+    fr[3 + c] = _mm256_blendv_pd(fr[3 + c], zero, fly);
+  }
+  double *vel[3] = {a->vx + i0, a->vy + i0, a->vz + i0};
+  double *pos[3] = {a->x + i0, a->y + i0, a->z + i0};
+  double *frc[3] = {a->fx + i0, a->fy + i0, a->fz + i0};
+  lanes8 L;
+  const __m256i store = _mm256_castpd_si256(lanes_of4((~flying | first) & 0xfu));
+  for (int c = 0; c < 3; c++)
+    _mm256_maskstore_pd(frc[c], store, fr[c]);
+  if (rot) {
+    _mm256_maskstore_pd(a->tx + i0, store, fr[3]);
+    _mm256_maskstore_pd(a->ty + i0, store, fr[4]);
+    _mm256_maskstore_pd(a->tz + i0, store, fr[5]);
+  }
+  if (g_norm > 0.0 && !a->no_balance) {
+    __m256d f2 =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(fr[0], fr[0]), _mm256_mul_pd(fr[1], fr[1])),
+                      _mm256_mul_pd(fr[2], fr[2]));
+    __m256d q = _mm256_div_pd(_mm256_mul_pd(_mm256_sqrt_pd(f2), im), _mm256_set1_pd(g_norm));
+    __m256d one = _mm256_set1_pd(1.0);
+    _mm256_storeu_pd(L.fratio, _mm256_blendv_pd(one, q, _mm256_cmp_pd(q, one, _CMP_LT_OQ)));
+  } else
+    _mm256_storeu_pd(L.fratio, zero);
+  const __m256d hp = _mm256_set1_pd(half_prev), hh = _mm256_set1_pd(h), dtv = _mm256_set1_pd(dt);
+  __m256d v[3], p[3];
+  for (int c = 0; c < 3; c++)
+    v[c] = _mm256_add_pd(_mm256_loadu_pd(vel[c]), _mm256_mul_pd(_mm256_mul_pd(hp, fr[c]), im));
+  __m256d v2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v[0], v[0]), _mm256_mul_pd(v[1], v[1])),
+                             _mm256_mul_pd(v[2], v[2]));
+  _mm256_storeu_pd(L.ke, _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.5), mi), v2));
+  _mm256_storeu_pd(L.v2, v2);
+  for (int c = 0; c < 3; c++)
+    p[c] = _mm256_loadu_pd(pos[c]);
+  if (energies) {
+    __m256d g = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(m->gravity[0]), p[0]),
+                                            _mm256_mul_pd(_mm256_set1_pd(m->gravity[1]), p[1])),
+                              _mm256_mul_pd(_mm256_set1_pd(m->gravity[2]), p[2]));
+    _mm256_storeu_pd(L.gpe, _mm256_mul_pd(_mm256_set1_pd(-in->m), g));
+  } else
+    _mm256_storeu_pd(L.gpe, zero);
+  for (int c = 0; c < 3; c++) {
+    v[c] = _mm256_add_pd(v[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[c]), im));
+    if (frozen_lanes)
+      v[c] = _mm256_blendv_pd(v[c], zero, calm);
+    _mm256_storeu_pd(vel[c], v[c]);
+  }
+  _mm256_storeu_pd(
+      L.drift2, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v[0], v[0]), _mm256_mul_pd(v[1], v[1])),
+                              _mm256_mul_pd(v[2], v[2])));
+  unsigned wrap = 0;
+  for (int c = 0; c < 3; c++) {
+    const __m256d moved = _mm256_add_pd(p[c], _mm256_mul_pd(dtv, v[c]));
+    p[c] = frozen_lanes ? _mm256_blendv_pd(moved, p[c], calm) : moved;
+    if (m->periodic[c])
+      wrap |= bits_of4(_mm256_cmp_pd(p[c], _mm256_set1_pd(m->lo[c]), _CMP_LT_OQ)) |
+              bits_of4(_mm256_cmp_pd(p[c], _mm256_set1_pd(m->hi[c]), _CMP_GE_OQ));
+    _mm256_storeu_pd(pos[c], p[c]);
+  }
+  L.bad = nonfinite4(v2) | nonfinite4(_mm256_add_pd(_mm256_add_pd(fr[0], fr[1]), fr[2]));
+  __m256d r = _mm256_loadu_pd(a->r + i0);
+  __m256d w[3] = {zero, zero, zero};
+  if (rot) {
+    double *spin[3] = {a->wx + i0, a->wy + i0, a->wz + i0};
+    for (int c = 0; c < 3; c++) {
+      const __m256d w0 = _mm256_loadu_pd(spin[c]);
+      w[c] = _mm256_blendv_pd(_mm256_add_pd(w0, _mm256_mul_pd(_mm256_mul_pd(hp, fr[3 + c]), ii)),
+                              w0, fly);
+    }
+    __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w[0], w[0]), _mm256_mul_pd(w[1], w[1])),
+                               _mm256_mul_pd(w[2], w[2]));
+    __m256d lever = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.5), mi), _mm256_set1_pd(0.4)),
+                      r),
+        r);
+    _mm256_storeu_pd(L.ke_spin, _mm256_mul_pd(lever, w2));
+    const __m256i kept = _mm256_castpd_si256(lanes_of4(~flying & 0xfu));
+    for (int c = 0; c < 3; c++) {
+      w[c] = _mm256_add_pd(w[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[3 + c]), ii));
+      if (frozen_lanes)
+        w[c] = _mm256_blendv_pd(w[c], zero, calm);
+      _mm256_maskstore_pd(spin[c], kept, w[c]);
+    }
+  } else
+    _mm256_storeu_pd(L.ke_spin, zero);
+  L.still = still;
+  lanes_sums(sum, &L, 4, frozen_lanes, energies);
+  /* the next step's rows (particle_prepare, row_prepare); a row off a
+   * periodic side is wrapped by the scalar code first */
+  lanes_wrap(m, pos, wrap, 4);
+  if (wrap)
+    for (int c = 0; c < 3; c++)
+      p[c] = _mm256_loadu_pd(pos[c]);
+  __m256d vp[6];
+  for (int c = 0; c < 3; c++) {
+    vp[c] = _mm256_add_pd(v[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[c]), im));
+    vp[3 + c] = rot ? _mm256_add_pd(w[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[3 + c]), ii)) : zero;
+  }
+  /* walls: a row that touches one is prepared by the scalar code; the
+   * others' approach is noted where it can count (a superset of the rows
+   * note_wall_approach keeps: approach_v only grows) */
+  unsigned touch = 0;
+  unsigned note[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+  for (int ax = 0; ax < 3; ax++) {
+    if (!m->wall[ax])
+      continue;
+    __m256d gap[2] = {_mm256_sub_pd(r, _mm256_sub_pd(p[ax], _mm256_set1_pd(m->lo[ax]))),
+                      _mm256_sub_pd(r, _mm256_sub_pd(_mm256_set1_pd(m->hi[ax]), p[ax]))};
+    _mm256_storeu_pd(L.speed[ax], vp[ax]);
+    for (int side = 0; side < 2; side++) {
+      __m256d delta = gap[side];
+      _mm256_storeu_pd(L.overlap[ax][side], delta);
+      __m256d towards = side == 0 ? _mm256_sub_pd(zero, vp[ax]) : vp[ax];
+      touch |= bits_of4(_mm256_cmp_pd(delta, zero, _CMP_GT_OQ));
+      unsigned closing = bits_of4(_mm256_cmp_pd(towards, zero, _CMP_GT_OQ));
+      unsigned faster =
+          bits_of4(_mm256_cmp_pd(towards, _mm256_set1_pd(pre->approach_v), _CMP_GT_OQ));
+      __m256d reach = _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(pre->horizon), towards),
+                                    _mm256_set1_pd(1.0 + 1e-9));
+      unsigned far = bits_of4(_mm256_cmp_pd(_mm256_sub_pd(zero, delta), reach, _CMP_GT_OQ));
+      note[ax][side] = closing & (faster | (~far & 0xfu));
+    }
+  }
+  __m256d t0[8] = {p[0],
+                   p[1],
+                   p[2],
+                   r,
+                   mi,
+                   _mm256_cvtepi32_pd(_mm_loadu_si128((const void *)(a->mat + i0))),
+                   frozen_lanes ? _mm256_blendv_pd(zero, _mm256_set1_pd(1.0), calm) : zero,
+                   v[0]};
+  __m256d t1[8] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], v[1], v[2]}; /* as row_prepare */
+  __m256d tf[4] = {_mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[0])),
+                   _mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[1])),
+                   _mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[2])), zero};
+  transpose4(t0);
+  transpose4(t0 + 4);
+  transpose4(t1);
+  transpose4(t1 + 4);
+  transpose4(tf);
+  const __m256i two = _mm256_set_epi64x(0, 0, -1, -1); /* torque x, y of the force row */
+  for (int k = 0; k < 4; k++) {
+    if (flying >> k & 1u)
+      continue;
+    double *pk = P + PK * (i0 + (size_t)k), *fk = F + FK * (i0 + (size_t)k);
+    _mm256_store_pd(pk, t0[k]);
+    _mm256_store_pd(pk + 4, t0[4 + k]);
+    _mm256_store_pd(pk + PK_VP, t1[k]);
+    _mm256_store_pd(pk + PK_VP + 4, t1[4 + k]);
+    _mm256_store_pd(fk, tf[k]);
+    _mm256_maskstore_pd(fk + 4, two, zero);
+  }
+  L.flying = flying;
+  L.first = first;
+  L.touch = touch;
+  for (int ax = 0; ax < 3; ax++)
+    for (int side = 0; side < 2; side++)
+      L.note[ax][side] = note[ax][side];
+  lanes_finish(m, a, i0, 4, &L, h, rot, P, F, memo, out);
+}
+
+/* finish4_body, specialised: with frozen rows among the four, or none. */
+__attribute__((target("avx2"))) static void
+finish4_avx2(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
+             double half_prev, double h, double dt, int rot, int energies, double g_norm,
+             row_inertia *memo, pass_sums *sum, chunk_sums *out) {
+  int any_frozen = 0;
+  if (a->frozen)
+    for (int k = 0; k < 4; k++)
+      any_frozen |= a->frozen[i0 + (size_t)k] != 0;
+  if (any_frozen)
+    finish4_body(m, a, i0, P, F, half_prev, h, dt, rot, energies, g_norm, memo, sum, out, 1);
+  else
+    finish4_body(m, a, i0, P, F, half_prev, h, dt, rot, energies, g_norm, memo, sum, out, 0);
+}
+
+/* Whether rows [i, i + lanes) can take finish8_avx512 or finish4_avx2: all
+ * of the memo's radius and material. */
+static inline int plain_rows(const sd_dem_arrays *a, size_t i, int lanes, const row_inertia *memo) {
   int ok = 1;
-  for (int k = 0; k < 8; k++)
+  for (int k = 0; k < lanes; k++)
     ok &= (a->r[i + (size_t)k] == memo->r) & (a->mat[i + (size_t)k] == memo->mat);
   return ok;
 }
@@ -2598,18 +2874,22 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
   pass_sums *sum = &out->sum;
   row_inertia memo;
   row_inertia_init(&memo);
-  /* rows before this one go one at a time: the eight after a failed test of
-   * plain8 (a polydisperse bed would otherwise test every row) */
+  /* rows before this one go one at a time: the lanes after a failed test of
+   * plain_rows (a polydisperse bed would otherwise test every row) */
   size_t single_until = r0;
+  const size_t lanes = (size_t)fc->lanes;
   for (size_t i = r0; i < r1; i++) {
 #ifdef SD_DEM_DISPATCH
-    if (fc->rows8 && i >= single_until && i + 8 <= r1) {
-      if (plain8(a, i, &memo)) {
-        finish8_avx512(m, a, i, P, F, half_prev, h, dt, rot, energies, g_norm, &memo, sum, out);
-        i += 7;
+    if (lanes && i >= single_until && i + lanes <= r1) {
+      if (plain_rows(a, i, (int)lanes, &memo)) {
+        if (lanes == 8)
+          finish8_avx512(m, a, i, P, F, half_prev, h, dt, rot, energies, g_norm, &memo, sum, out);
+        else
+          finish4_avx2(m, a, i, P, F, half_prev, h, dt, rot, energies, g_norm, &memo, sum, out);
+        i += lanes - 1;
         continue;
       }
-      single_until = i + 8;
+      single_until = i + lanes;
     }
 #endif
     const row_inertia *in = inertia_of(m, &memo, a->r[i], a->mat[i]);
@@ -2909,13 +3189,14 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     s->cap_chunks = n_chunks;
   }
   chunk_sums *chunks = s->chunks;
-  int rows8 = 0;
+  int lanes = 0;
 #ifdef SD_DEM_DISPATCH
-  rows8 = kernel == contact_block_avx512 && !m->blade;
+  if (!m->blade)
+    lanes = kernel == contact_block_avx512 ? 8 : kernel == contact_block_avx2 ? 4 : 0;
 #endif
   const finish_ctx fc = {
       m,    a,   P,   F,  half_prev,           0.5 * dt, dt, rot, energies, g_norm,
-      NULL, 1.0, 1.0, dt, next_horizon(m, dt), rows8};
+      NULL, 1.0, 1.0, dt, next_horizon(m, dt), lanes};
   if (owner_mode) {
     sd_dem_owned *o = &s->owned;
     const int hist_on = a->hx != NULL;

@@ -66,7 +66,8 @@ static void trace_report(trace *t, const sd_dem_report *r) {
 }
 
 /* The world's position, velocity, spin and force (zero spins without
- * friction), and the tangential springs of its listed pairs. */
+ * friction), the rows prepared for the next step, and the tangential
+ * springs of its listed pairs. */
 static void trace_state(trace *t, dem_world *w) {
   size_t n = w->p.set.n;
   const char *names[] = {"position", "velocity", "angular_velocity", "force"};
@@ -78,6 +79,17 @@ static void trace_state(trace *t, dem_world *w) {
     }
   sd_dem_arrays arr;
   world_arrays(w, &arr);
+  /* the rows the last step prepared for the next (packed row and force
+   * accumulators; none for a row in free flight), when it prepared them */
+  if (w->scratch.prepared && w->scratch.prepared_n == n)
+    for (size_t i = 0; i < n; i++) {
+      if (w->coast && w->coast_rows && w->coast_rows[i])
+        continue;
+      for (int c = 0; c < SD_DEM_ROW_DOUBLES; c++)
+        trace_add(t, w->scratch.vp[SD_DEM_ROW_DOUBLES * i + (size_t)c]);
+      for (int c = 0; c < 6; c++)
+        trace_add(t, w->scratch.fk[SD_DEM_FORCE_DOUBLES * i + (size_t)c]);
+    }
   if (arr.hx)
     for (size_t q = 0; q < arr.n_pairs; q++) {
       trace_add(t, arr.hx[q]);
