@@ -1956,192 +1956,59 @@ static inline void lanes_finish(const sd_dem_model *m, sd_dem_arrays *a, size_t 
   }
 }
 
-/* finish_rows for the eight rows [i0, i0 + 8) (in free flight, frozen or
- * neither), all of the memo's inertia, in one rate, without a blade: the
- * same operations in the same order as kick_drift and particle_prepare on
- * each row (no contraction), in vectors, so the same bits. The sums are
- * added row by row in order. A row that leaves a periodic side is wrapped
- * by the scalar expression; a row that touches a wall is prepared by the
- * scalar code (particle_prepare). Why: the scalar pass took about 480
- * instructions per row-step in a landing bed, and it was bound by their
- * count (module README, "Particle passes"). */
-__attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) void
-finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
-             double half_prev, double h, double dt, int rot, int energies, double g_norm,
-             row_inertia *memo, pass_sums *sum, chunk_sums *out, const int frozen_lanes) {
-  const row_inertia *in = memo;
-  step_stats *pre = &out->pre;
-  const __m512d mi = _mm512_set1_pd(in->m), im = _mm512_set1_pd(in->im),
-                ii = _mm512_set1_pd(in->ii);
-  /* rows in free flight: force m g, no torque, stored at their first step
-   * (mark 1, then 2), spin kept, no packed row (finish_rows) */
-  __mmask8 flying = 0, first = 0;
-  uint8_t *coast = a->coast ? a->coast + i0 : NULL;
-  if (coast) {
-    __m128i c8 = _mm_loadl_epi64((const __m128i *)(const void *)coast);
-    flying = (__mmask8)~_mm_movemask_epi8(_mm_cmpeq_epi8(c8, _mm_setzero_si128()));
-    first = (__mmask8)_mm_movemask_epi8(_mm_cmpeq_epi8(c8, _mm_set1_epi8(1)));
+/* The primitives of finish_lanes.h for eight lanes (AVX-512): masks are bits. */
+#define SD_V8 __attribute__((target("avx512f,avx512dq"))) static inline
+SD_V8 __m512d v8_set1(double x) { return _mm512_set1_pd(x); }
+SD_V8 __m512d v8_zero(void) { return _mm512_setzero_pd(); }
+SD_V8 __m512d v8_add(__m512d x, __m512d y) { return _mm512_add_pd(x, y); }
+SD_V8 __m512d v8_sub(__m512d x, __m512d y) { return _mm512_sub_pd(x, y); }
+SD_V8 __m512d v8_mul(__m512d x, __m512d y) { return _mm512_mul_pd(x, y); }
+SD_V8 __m512d v8_div(__m512d x, __m512d y) { return _mm512_div_pd(x, y); }
+SD_V8 __m512d v8_sqrt(__m512d x) { return _mm512_sqrt_pd(x); }
+SD_V8 __m512d v8_loadu(const double *p) { return _mm512_loadu_pd(p); }
+SD_V8 void v8_storeu(double *p, __m512d x) { _mm512_storeu_pd(p, x); }
+/* y in the lanes of bits, x in the others */
+SD_V8 __m512d v8_blend(unsigned bits, __m512d x, __m512d y) {
+  return _mm512_mask_blend_pd((__mmask8)bits, x, y);
+}
+SD_V8 void v8_maskstore(double *p, unsigned bits, __m512d x) {
+  _mm512_mask_storeu_pd(p, (__mmask8)bits, x);
+}
+SD_V8 unsigned v8_nonfinite(__m512d x) { return _mm512_fpclass_pd_mask(x, FPCLASS_NONFINITE); }
+SD_V8 __m512d v8_mat(const int32_t *mat) {
+  return _mm512_cvtepi32_pd(_mm256_loadu_si256((const void *)mat));
+}
+/* the rows in free flight (coast != 0), marked 1, and frozen (not flying) */
+SD_V8 void v8_flags(const sd_dem_arrays *a, size_t i0, int frozen_lanes, unsigned *flying,
+                    unsigned *first, unsigned *still) {
+  *flying = *first = *still = 0;
+  if (a->coast) {
+    __m128i c8 = _mm_loadl_epi64((const __m128i *)(const void *)(a->coast + i0));
+    *flying = 0xffu & ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c8, _mm_setzero_si128()));
+    *first = 0xffu & (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c8, _mm_set1_epi8(1)));
   }
-  /* frozen rows (not in free flight): force stored, motion zero, position
-   * kept, only their potential energy summed */
-  __mmask8 still = 0;
   if (frozen_lanes) {
     __m256i z8 = _mm256_loadu_si256((const __m256i *)(const void *)(a->frozen + i0));
-    still = (__mmask8)~_mm256_movemask_ps(
-        _mm256_castsi256_ps(_mm256_cmpeq_epi32(z8, _mm256_setzero_si256())));
+    *still = 0xffu & ~(unsigned)_mm256_movemask_ps(
+                         _mm256_castsi256_ps(_mm256_cmpeq_epi32(z8, _mm256_setzero_si256())));
   }
-  still &= (__mmask8)~flying;
-  __m512d fr[8];
+  *still &= ~*flying;
+}
+/* fr[c]: component c of the force rows (force, torque) */
+SD_V8 void v8_forces(const double *F, size_t i0, __m512d fr[6]) {
+  __m512d t[8];
   for (int k = 0; k < 8; k++)
-    fr[k] = _mm512_loadu_pd(F + FK * (i0 + (size_t)k));
-  transpose8(fr); /* fr[c]: component c of the eight new forces and torques */
-  for (int c = 0; c < 3; c++) {
-    fr[c] = _mm512_mask_blend_pd(flying, fr[c], _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[c])));
-    fr[3 + c] = _mm512_mask_blend_pd(flying, fr[3 + c], _mm512_setzero_pd());
-  }
-  double *vel[3] = {a->vx + i0, a->vy + i0, a->vz + i0};
-  double *pos[3] = {a->x + i0, a->y + i0, a->z + i0};
-  double *frc[3] = {a->fx + i0, a->fy + i0, a->fz + i0};
-  lanes8 L;
-  const __mmask8 store = (__mmask8)(~flying | first);
-  for (int c = 0; c < 3; c++)
-    _mm512_mask_storeu_pd(frc[c], store, fr[c]);
-  if (rot) {
-    _mm512_mask_storeu_pd(a->tx + i0, store, fr[3]);
-    _mm512_mask_storeu_pd(a->ty + i0, store, fr[4]);
-    _mm512_mask_storeu_pd(a->tz + i0, store, fr[5]);
-  }
-  if (g_norm > 0.0 && !a->no_balance) {
-    __m512d f2 =
-        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(fr[0], fr[0]), _mm512_mul_pd(fr[1], fr[1])),
-                      _mm512_mul_pd(fr[2], fr[2]));
-    __m512d q = _mm512_div_pd(_mm512_mul_pd(_mm512_sqrt_pd(f2), im), _mm512_set1_pd(g_norm));
-    __m512d one = _mm512_set1_pd(1.0);
-    _mm512_storeu_pd(L.fratio,
-                     _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, one, _CMP_LT_OQ), one, q));
-  } else
-    _mm512_storeu_pd(L.fratio, _mm512_setzero_pd());
-  const __m512d hp = _mm512_set1_pd(half_prev), hh = _mm512_set1_pd(h), dtv = _mm512_set1_pd(dt);
-  __m512d v[3], p[3];
-  for (int c = 0; c < 3; c++)
-    v[c] = _mm512_add_pd(_mm512_loadu_pd(vel[c]), _mm512_mul_pd(_mm512_mul_pd(hp, fr[c]), im));
-  __m512d v2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(v[0], v[0]), _mm512_mul_pd(v[1], v[1])),
-                             _mm512_mul_pd(v[2], v[2]));
-  _mm512_storeu_pd(L.ke, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), mi), v2));
-  _mm512_storeu_pd(L.v2, v2);
-  for (int c = 0; c < 3; c++)
-    p[c] = _mm512_loadu_pd(pos[c]);
-  if (energies) {
-    __m512d g = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(m->gravity[0]), p[0]),
-                                            _mm512_mul_pd(_mm512_set1_pd(m->gravity[1]), p[1])),
-                              _mm512_mul_pd(_mm512_set1_pd(m->gravity[2]), p[2]));
-    _mm512_storeu_pd(L.gpe, _mm512_mul_pd(_mm512_set1_pd(-in->m), g));
-  } else
-    _mm512_storeu_pd(L.gpe, _mm512_setzero_pd());
-  for (int c = 0; c < 3; c++) {
-    v[c] = _mm512_add_pd(v[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[c]), im));
-    if (frozen_lanes)
-      v[c] = _mm512_mask_blend_pd(still, v[c], _mm512_setzero_pd());
-    _mm512_storeu_pd(vel[c], v[c]);
-  }
-  _mm512_storeu_pd(
-      L.drift2, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(v[0], v[0]), _mm512_mul_pd(v[1], v[1])),
-                              _mm512_mul_pd(v[2], v[2])));
-  __mmask8 wrap = 0;
-  for (int c = 0; c < 3; c++) {
-    p[c] = frozen_lanes ? _mm512_mask_add_pd(p[c], (__mmask8)~still, p[c], _mm512_mul_pd(dtv, v[c]))
-                        : _mm512_add_pd(p[c], _mm512_mul_pd(dtv, v[c]));
-    if (m->periodic[c])
-      wrap |= _mm512_cmp_pd_mask(p[c], _mm512_set1_pd(m->lo[c]), _CMP_LT_OQ) |
-              _mm512_cmp_pd_mask(p[c], _mm512_set1_pd(m->hi[c]), _CMP_GE_OQ);
-    _mm512_storeu_pd(pos[c], p[c]);
-  }
-  L.bad =
-      _mm512_fpclass_pd_mask(v2, FPCLASS_NONFINITE) |
-      _mm512_fpclass_pd_mask(_mm512_add_pd(_mm512_add_pd(fr[0], fr[1]), fr[2]), FPCLASS_NONFINITE);
-  __m512d r = _mm512_loadu_pd(a->r + i0);
-  __m512d w[3] = {_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()};
-  if (rot) {
-    double *spin[3] = {a->wx + i0, a->wy + i0, a->wz + i0};
-    __m512d w0[3];
-    for (int c = 0; c < 3; c++) {
-      w0[c] = _mm512_loadu_pd(spin[c]);
-      w[c] = _mm512_mask_blend_pd(
-          flying, _mm512_add_pd(w0[c], _mm512_mul_pd(_mm512_mul_pd(hp, fr[3 + c]), ii)), w0[c]);
-    }
-    __m512d w2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(w[0], w[0]), _mm512_mul_pd(w[1], w[1])),
-                               _mm512_mul_pd(w[2], w[2]));
-    __m512d lever = _mm512_mul_pd(
-        _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), mi), _mm512_set1_pd(0.4)),
-                      r),
-        r);
-    _mm512_storeu_pd(L.ke_spin, _mm512_mul_pd(lever, w2));
-    for (int c = 0; c < 3; c++) {
-      w[c] = _mm512_add_pd(w[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[3 + c]), ii));
-      if (frozen_lanes)
-        w[c] = _mm512_mask_blend_pd(still, w[c], _mm512_setzero_pd());
-      _mm512_mask_storeu_pd(spin[c], (__mmask8)~flying, w[c]);
-    }
-  } else
-    _mm512_storeu_pd(L.ke_spin, _mm512_setzero_pd());
-  L.still = still;
-  lanes_sums(sum, &L, 8, frozen_lanes, energies);
-  /* the next step's rows (particle_prepare, row_prepare); a row off a
-   * periodic side is wrapped by the scalar code first */
-  lanes_wrap(m, pos, wrap, 8);
-  if (wrap)
-    for (int c = 0; c < 3; c++)
-      p[c] = _mm512_loadu_pd(pos[c]);
-  __m512d vp[6];
-  for (int c = 0; c < 3; c++) {
-    vp[c] = _mm512_add_pd(v[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[c]), im));
-    vp[3 + c] = rot ? _mm512_add_pd(w[c], _mm512_mul_pd(_mm512_mul_pd(hh, fr[3 + c]), ii))
-                    : _mm512_setzero_pd();
-  }
-  /* walls: a row that touches one is prepared by the scalar code; the
-   * others' approach is noted where it can count (a superset of the rows
-   * note_wall_approach keeps: approach_v only grows) */
-  __mmask8 touch = 0;
-  __mmask8 note[3][2] = {{0, 0}, {0, 0}, {0, 0}};
-  for (int ax = 0; ax < 3; ax++) {
-    if (!m->wall[ax])
-      continue;
-    __m512d gap[2] = {_mm512_sub_pd(r, _mm512_sub_pd(p[ax], _mm512_set1_pd(m->lo[ax]))),
-                      _mm512_sub_pd(r, _mm512_sub_pd(_mm512_set1_pd(m->hi[ax]), p[ax]))};
-    _mm512_storeu_pd(L.speed[ax], vp[ax]);
-    for (int side = 0; side < 2; side++) {
-      __m512d delta = gap[side];
-      _mm512_storeu_pd(L.overlap[ax][side], delta);
-      __m512d towards = side == 0 ? _mm512_sub_pd(_mm512_setzero_pd(), vp[ax]) : vp[ax];
-      touch |= _mm512_cmp_pd_mask(delta, _mm512_setzero_pd(), _CMP_GT_OQ);
-      __mmask8 closing = _mm512_cmp_pd_mask(towards, _mm512_setzero_pd(), _CMP_GT_OQ);
-      __mmask8 faster = _mm512_cmp_pd_mask(towards, _mm512_set1_pd(pre->approach_v), _CMP_GT_OQ);
-      __m512d reach = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(pre->horizon), towards),
-                                    _mm512_set1_pd(1.0 + 1e-9));
-      __mmask8 far =
-          _mm512_cmp_pd_mask(_mm512_sub_pd(_mm512_setzero_pd(), delta), reach, _CMP_GT_OQ);
-      note[ax][side] = closing & (faster | (__mmask8)~far);
-    }
-  }
-  __m512d t0[8] = {p[0],
-                   p[1],
-                   p[2],
-                   r,
-                   mi,
-                   _mm512_cvtepi32_pd(_mm256_loadu_si256((const void *)(a->mat + i0))),
-                   frozen_lanes
-                       ? _mm512_mask_blend_pd(still, _mm512_setzero_pd(), _mm512_set1_pd(1.0))
-                       : _mm512_setzero_pd(),
-                   v[0]};
-  __m512d t1[8] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], v[1], v[2]}; /* as row_prepare */
-  __m512d tf[8] = {_mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[0])),
-                   _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[1])),
-                   _mm512_mul_pd(mi, _mm512_set1_pd(m->gravity[2])),
-                   _mm512_setzero_pd(),
-                   _mm512_setzero_pd(),
-                   _mm512_setzero_pd(),
-                   _mm512_setzero_pd(),
-                   _mm512_setzero_pd()};
+    t[k] = _mm512_loadu_pd(F + FK * (i0 + (size_t)k));
+  transpose8(t);
+  for (int c = 0; c < 6; c++)
+    fr[c] = t[c];
+}
+/* the packed rows (t0: first line, t1: second, in lanes) and the force rows
+ * (tf: force, zero torque) of the rows not in free flight */
+SD_V8 void v8_store_rows(double *P, double *F, size_t i0, unsigned flying, __m512d t0[8],
+                         __m512d t1[8], const __m512d tf3[3]) {
+  const __m512d z = _mm512_setzero_pd();
+  __m512d tf[8] = {tf3[0], tf3[1], tf3[2], z, z, z, z, z};
   transpose8(t0);
   transpose8(t1);
   transpose8(tf);
@@ -2153,14 +2020,22 @@ finish8_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
     _mm512_store_pd(pk + PK_VP, t1[k]);
     _mm512_mask_storeu_pd(fk, 0x3f, tf[k]);
   }
-  L.flying = flying;
-  L.first = first;
-  L.touch = touch;
-  for (int ax = 0; ax < 3; ax++)
-    for (int side = 0; side < 2; side++)
-      L.note[ax][side] = note[ax][side];
-  lanes_finish(m, a, i0, 8, &L, h, rot, P, F, memo, out);
 }
+#undef SD_V8
+
+#define FL_LANES 8
+#define FL_BODY finish8_body
+#define FL_TARGET __attribute__((target("avx512f,avx512dq")))
+#define FL_V __m512d
+#define FL(name) v8_##name
+#define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
+#include "finish_lanes.h"
+#undef FL_LANES
+#undef FL_BODY
+#undef FL_TARGET
+#undef FL_V
+#undef FL
+#undef FL_CMP
 
 /* finish8_body, specialised: with frozen rows among the eight, or none. */
 __attribute__((target("avx512f,avx512dq"))) static void
@@ -2206,184 +2081,70 @@ __attribute__((target("avx2"))) static inline unsigned nonfinite4(__m256d x) {
   return bits_of4(_mm256_cmp_pd(abs, _mm256_set1_pd(INFINITY), _CMP_NLT_UQ));
 }
 
-/* finish8_body for four rows [i0, i0 + 4) with AVX2 (CPUs without AVX-512):
- * the same operations in the same order, masks as vectors of lanes, so the
- * same bits as kick_drift and particle_prepare on each row. */
-__attribute__((target("avx2"))) static inline __attribute__((always_inline)) void
-finish4_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F,
-             double half_prev, double h, double dt, int rot, int energies, double g_norm,
-             row_inertia *memo, pass_sums *sum, chunk_sums *out, const int frozen_lanes) {
-  const row_inertia *in = memo;
-  step_stats *pre = &out->pre;
-  const __m256d mi = _mm256_set1_pd(in->m), im = _mm256_set1_pd(in->im),
-                ii = _mm256_set1_pd(in->ii), zero = _mm256_setzero_pd();
-  /* rows in free flight: force m g, no torque, stored at their first step
-   * (mark 1, then 2), spin kept, no packed row (finish_rows) */
-  unsigned flying = 0, first = 0;
-  uint8_t *coast = a->coast ? a->coast + i0 : NULL;
-  if (coast)
-    for (int k = 0; k < 4; k++) {
-      flying |= (unsigned)(coast[k] != 0) << k;
-      first |= (unsigned)(coast[k] == 1) << k;
-    }
-  /* frozen rows (not in free flight): force stored, motion zero, position
-   * kept, only their potential energy summed */
-  unsigned still = 0;
-  if (frozen_lanes)
-    for (int k = 0; k < 4; k++)
-      still |= (unsigned)(a->frozen[i0 + (size_t)k] != 0) << k;
-  still &= ~flying & 0xfu;
-  const __m256d fly = lanes_of4(flying), calm = lanes_of4(still);
-  /* fr[c]: component c of the four new forces and torques */
-  __m256d fr[8];
+/* The primitives of finish_lanes.h for four lanes (AVX2, CPUs without
+ * AVX-512): masks are bits, made vectors of lanes where an instruction
+ * takes one. */
+#define SD_V4 __attribute__((target("avx2"))) static inline
+SD_V4 __m256d v4_set1(double x) { return _mm256_set1_pd(x); }
+SD_V4 __m256d v4_zero(void) { return _mm256_setzero_pd(); }
+SD_V4 __m256d v4_add(__m256d x, __m256d y) { return _mm256_add_pd(x, y); }
+SD_V4 __m256d v4_sub(__m256d x, __m256d y) { return _mm256_sub_pd(x, y); }
+SD_V4 __m256d v4_mul(__m256d x, __m256d y) { return _mm256_mul_pd(x, y); }
+SD_V4 __m256d v4_div(__m256d x, __m256d y) { return _mm256_div_pd(x, y); }
+SD_V4 __m256d v4_sqrt(__m256d x) { return _mm256_sqrt_pd(x); }
+SD_V4 __m256d v4_loadu(const double *p) { return _mm256_loadu_pd(p); }
+SD_V4 void v4_storeu(double *p, __m256d x) { _mm256_storeu_pd(p, x); }
+/* y in the lanes of bits, x in the others */
+SD_V4 __m256d v4_blend(unsigned bits, __m256d x, __m256d y) {
+  return _mm256_blendv_pd(x, y, lanes_of4(bits));
+}
+SD_V4 void v4_maskstore(double *p, unsigned bits, __m256d x) {
+  _mm256_maskstore_pd(p, _mm256_castpd_si256(lanes_of4(bits)), x);
+}
+SD_V4 unsigned v4_nonfinite(__m256d x) { return nonfinite4(x); }
+SD_V4 __m256d v4_mat(const int32_t *mat) {
+  return _mm256_cvtepi32_pd(_mm_loadu_si128((const void *)mat));
+}
+/* the rows in free flight (coast != 0), marked 1, and frozen (not flying) */
+SD_V4 void v4_flags(const sd_dem_arrays *a, size_t i0, int frozen_lanes, unsigned *flying,
+                    unsigned *first, unsigned *still) {
+  *flying = *first = *still = 0;
   for (int k = 0; k < 4; k++) {
-    fr[k] = _mm256_loadu_pd(F + FK * (i0 + (size_t)k));
-    fr[4 + k] = _mm256_loadu_pd(F + FK * (i0 + (size_t)k) + 4);
-  }
-  transpose4(fr);
-  transpose4(fr + 4);
-  for (int c = 0; c < 3; c++) {
-    fr[c] = _mm256_blendv_pd(fr[c], _mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[c])), fly);
-    fr[3 + c] = _mm256_blendv_pd(fr[3 + c], zero, fly);
-  }
-  double *vel[3] = {a->vx + i0, a->vy + i0, a->vz + i0};
-  double *pos[3] = {a->x + i0, a->y + i0, a->z + i0};
-  double *frc[3] = {a->fx + i0, a->fy + i0, a->fz + i0};
-  lanes8 L;
-  const __m256i store = _mm256_castpd_si256(lanes_of4((~flying | first) & 0xfu));
-  for (int c = 0; c < 3; c++)
-    _mm256_maskstore_pd(frc[c], store, fr[c]);
-  if (rot) {
-    _mm256_maskstore_pd(a->tx + i0, store, fr[3]);
-    _mm256_maskstore_pd(a->ty + i0, store, fr[4]);
-    _mm256_maskstore_pd(a->tz + i0, store, fr[5]);
-  }
-  if (g_norm > 0.0 && !a->no_balance) {
-    __m256d f2 =
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(fr[0], fr[0]), _mm256_mul_pd(fr[1], fr[1])),
-                      _mm256_mul_pd(fr[2], fr[2]));
-    __m256d q = _mm256_div_pd(_mm256_mul_pd(_mm256_sqrt_pd(f2), im), _mm256_set1_pd(g_norm));
-    __m256d one = _mm256_set1_pd(1.0);
-    _mm256_storeu_pd(L.fratio, _mm256_blendv_pd(one, q, _mm256_cmp_pd(q, one, _CMP_LT_OQ)));
-  } else
-    _mm256_storeu_pd(L.fratio, zero);
-  const __m256d hp = _mm256_set1_pd(half_prev), hh = _mm256_set1_pd(h), dtv = _mm256_set1_pd(dt);
-  __m256d v[3], p[3];
-  for (int c = 0; c < 3; c++)
-    v[c] = _mm256_add_pd(_mm256_loadu_pd(vel[c]), _mm256_mul_pd(_mm256_mul_pd(hp, fr[c]), im));
-  __m256d v2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v[0], v[0]), _mm256_mul_pd(v[1], v[1])),
-                             _mm256_mul_pd(v[2], v[2]));
-  _mm256_storeu_pd(L.ke, _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.5), mi), v2));
-  _mm256_storeu_pd(L.v2, v2);
-  for (int c = 0; c < 3; c++)
-    p[c] = _mm256_loadu_pd(pos[c]);
-  if (energies) {
-    __m256d g = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(m->gravity[0]), p[0]),
-                                            _mm256_mul_pd(_mm256_set1_pd(m->gravity[1]), p[1])),
-                              _mm256_mul_pd(_mm256_set1_pd(m->gravity[2]), p[2]));
-    _mm256_storeu_pd(L.gpe, _mm256_mul_pd(_mm256_set1_pd(-in->m), g));
-  } else
-    _mm256_storeu_pd(L.gpe, zero);
-  for (int c = 0; c < 3; c++) {
-    v[c] = _mm256_add_pd(v[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[c]), im));
+    if (a->coast) {
+      *flying |= (unsigned)(a->coast[i0 + (size_t)k] != 0) << k;
+      *first |= (unsigned)(a->coast[i0 + (size_t)k] == 1) << k;
+    }
     if (frozen_lanes)
-      v[c] = _mm256_blendv_pd(v[c], zero, calm);
-    _mm256_storeu_pd(vel[c], v[c]);
+      *still |= (unsigned)(a->frozen[i0 + (size_t)k] != 0) << k;
   }
-  _mm256_storeu_pd(
-      L.drift2, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v[0], v[0]), _mm256_mul_pd(v[1], v[1])),
-                              _mm256_mul_pd(v[2], v[2])));
-  unsigned wrap = 0;
-  for (int c = 0; c < 3; c++) {
-    const __m256d moved = _mm256_add_pd(p[c], _mm256_mul_pd(dtv, v[c]));
-    p[c] = frozen_lanes ? _mm256_blendv_pd(moved, p[c], calm) : moved;
-    if (m->periodic[c])
-      wrap |= bits_of4(_mm256_cmp_pd(p[c], _mm256_set1_pd(m->lo[c]), _CMP_LT_OQ)) |
-              bits_of4(_mm256_cmp_pd(p[c], _mm256_set1_pd(m->hi[c]), _CMP_GE_OQ));
-    _mm256_storeu_pd(pos[c], p[c]);
+  *still &= ~*flying;
+}
+/* fr[c]: component c of the force rows (force, torque) */
+SD_V4 void v4_forces(const double *F, size_t i0, __m256d fr[6]) {
+  __m256d lo[4], hi[4];
+  for (int k = 0; k < 4; k++) {
+    lo[k] = _mm256_loadu_pd(F + FK * (i0 + (size_t)k));
+    hi[k] = _mm256_loadu_pd(F + FK * (i0 + (size_t)k) + 4);
   }
-  L.bad = nonfinite4(v2) | nonfinite4(_mm256_add_pd(_mm256_add_pd(fr[0], fr[1]), fr[2]));
-  __m256d r = _mm256_loadu_pd(a->r + i0);
-  __m256d w[3] = {zero, zero, zero};
-  if (rot) {
-    double *spin[3] = {a->wx + i0, a->wy + i0, a->wz + i0};
-    for (int c = 0; c < 3; c++) {
-      const __m256d w0 = _mm256_loadu_pd(spin[c]);
-      w[c] = _mm256_blendv_pd(_mm256_add_pd(w0, _mm256_mul_pd(_mm256_mul_pd(hp, fr[3 + c]), ii)),
-                              w0, fly);
-    }
-    __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w[0], w[0]), _mm256_mul_pd(w[1], w[1])),
-                               _mm256_mul_pd(w[2], w[2]));
-    __m256d lever = _mm256_mul_pd(
-        _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.5), mi), _mm256_set1_pd(0.4)),
-                      r),
-        r);
-    _mm256_storeu_pd(L.ke_spin, _mm256_mul_pd(lever, w2));
-    const __m256i kept = _mm256_castpd_si256(lanes_of4(~flying & 0xfu));
-    for (int c = 0; c < 3; c++) {
-      w[c] = _mm256_add_pd(w[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[3 + c]), ii));
-      if (frozen_lanes)
-        w[c] = _mm256_blendv_pd(w[c], zero, calm);
-      _mm256_maskstore_pd(spin[c], kept, w[c]);
-    }
-  } else
-    _mm256_storeu_pd(L.ke_spin, zero);
-  L.still = still;
-  lanes_sums(sum, &L, 4, frozen_lanes, energies);
-  /* the next step's rows (particle_prepare, row_prepare); a row off a
-   * periodic side is wrapped by the scalar code first */
-  lanes_wrap(m, pos, wrap, 4);
-  if (wrap)
-    for (int c = 0; c < 3; c++)
-      p[c] = _mm256_loadu_pd(pos[c]);
-  __m256d vp[6];
-  for (int c = 0; c < 3; c++) {
-    vp[c] = _mm256_add_pd(v[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[c]), im));
-    vp[3 + c] = rot ? _mm256_add_pd(w[c], _mm256_mul_pd(_mm256_mul_pd(hh, fr[3 + c]), ii)) : zero;
-  }
-  /* walls: a row that touches one is prepared by the scalar code; the
-   * others' approach is noted where it can count (a superset of the rows
-   * note_wall_approach keeps: approach_v only grows) */
-  unsigned touch = 0;
-  unsigned note[3][2] = {{0, 0}, {0, 0}, {0, 0}};
-  for (int ax = 0; ax < 3; ax++) {
-    if (!m->wall[ax])
-      continue;
-    __m256d gap[2] = {_mm256_sub_pd(r, _mm256_sub_pd(p[ax], _mm256_set1_pd(m->lo[ax]))),
-                      _mm256_sub_pd(r, _mm256_sub_pd(_mm256_set1_pd(m->hi[ax]), p[ax]))};
-    _mm256_storeu_pd(L.speed[ax], vp[ax]);
-    for (int side = 0; side < 2; side++) {
-      __m256d delta = gap[side];
-      _mm256_storeu_pd(L.overlap[ax][side], delta);
-      __m256d towards = side == 0 ? _mm256_sub_pd(zero, vp[ax]) : vp[ax];
-      touch |= bits_of4(_mm256_cmp_pd(delta, zero, _CMP_GT_OQ));
-      unsigned closing = bits_of4(_mm256_cmp_pd(towards, zero, _CMP_GT_OQ));
-      unsigned faster =
-          bits_of4(_mm256_cmp_pd(towards, _mm256_set1_pd(pre->approach_v), _CMP_GT_OQ));
-      __m256d reach = _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(pre->horizon), towards),
-                                    _mm256_set1_pd(1.0 + 1e-9));
-      unsigned far = bits_of4(_mm256_cmp_pd(_mm256_sub_pd(zero, delta), reach, _CMP_GT_OQ));
-      note[ax][side] = closing & (faster | (~far & 0xfu));
-    }
-  }
-  __m256d t0[8] = {p[0],
-                   p[1],
-                   p[2],
-                   r,
-                   mi,
-                   _mm256_cvtepi32_pd(_mm_loadu_si128((const void *)(a->mat + i0))),
-                   frozen_lanes ? _mm256_blendv_pd(zero, _mm256_set1_pd(1.0), calm) : zero,
-                   v[0]};
-  __m256d t1[8] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], v[1], v[2]}; /* as row_prepare */
-  __m256d tf[4] = {_mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[0])),
-                   _mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[1])),
-                   _mm256_mul_pd(mi, _mm256_set1_pd(m->gravity[2])), zero};
+  transpose4(lo);
+  transpose4(hi);
+  for (int c = 0; c < 4; c++)
+    fr[c] = lo[c];
+  fr[4] = hi[0];
+  fr[5] = hi[1];
+}
+/* the packed rows (t0: first line, t1: second, in lanes) and the force rows
+ * (tf: force, zero torque) of the rows not in free flight */
+SD_V4 void v4_store_rows(double *P, double *F, size_t i0, unsigned flying, __m256d t0[8],
+                         __m256d t1[8], const __m256d tf3[3]) {
+  const __m256d z = _mm256_setzero_pd();
+  __m256d tf[4] = {tf3[0], tf3[1], tf3[2], z};
   transpose4(t0);
   transpose4(t0 + 4);
   transpose4(t1);
   transpose4(t1 + 4);
   transpose4(tf);
-  const __m256i two = _mm256_set_epi64x(0, 0, -1, -1); /* torque x, y of the force row */
+  const __m256i two = _mm256_set_epi64x(0, 0, -1, -1); /* torque y, z of the force row */
   for (int k = 0; k < 4; k++) {
     if (flying >> k & 1u)
       continue;
@@ -2393,16 +2154,24 @@ finish4_body(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, doub
     _mm256_store_pd(pk + PK_VP, t1[k]);
     _mm256_store_pd(pk + PK_VP + 4, t1[4 + k]);
     _mm256_store_pd(fk, tf[k]);
-    _mm256_maskstore_pd(fk + 4, two, zero);
+    _mm256_maskstore_pd(fk + 4, two, z);
   }
-  L.flying = flying;
-  L.first = first;
-  L.touch = touch;
-  for (int ax = 0; ax < 3; ax++)
-    for (int side = 0; side < 2; side++)
-      L.note[ax][side] = note[ax][side];
-  lanes_finish(m, a, i0, 4, &L, h, rot, P, F, memo, out);
 }
+#undef SD_V4
+
+#define FL_LANES 4
+#define FL_BODY finish4_body
+#define FL_TARGET __attribute__((target("avx2")))
+#define FL_V __m256d
+#define FL(name) v4_##name
+#define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
+#include "finish_lanes.h"
+#undef FL_LANES
+#undef FL_BODY
+#undef FL_TARGET
+#undef FL_V
+#undef FL
+#undef FL_CMP
 
 /* finish4_body, specialised: with frozen rows among the four, or none. */
 __attribute__((target("avx2"))) static void
