@@ -1957,7 +1957,7 @@ static inline void lanes_finish(const sd_dem_model *m, sd_dem_arrays *a, size_t 
 }
 
 /* The primitives of finish_lanes.h for eight lanes (AVX-512): masks are bits. */
-#define SD_V8 __attribute__((target("avx512f,avx512dq"))) static inline
+#define SD_V8 __attribute__((target("avx512f,avx512dq"), always_inline)) static inline
 SD_V8 __m512d v8_set1(double x) { return _mm512_set1_pd(x); }
 SD_V8 __m512d v8_zero(void) { return _mm512_setzero_pd(); }
 SD_V8 __m512d v8_add(__m512d x, __m512d y) { return _mm512_add_pd(x, y); }
@@ -2030,12 +2030,6 @@ SD_V8 void v8_store_rows(double *P, double *F, size_t i0, unsigned flying, __m51
 #define FL(name) v8_##name
 #define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
 #include "finish_lanes.h"
-#undef FL_LANES
-#undef FL_BODY
-#undef FL_TARGET
-#undef FL_V
-#undef FL
-#undef FL_CMP
 
 /* finish8_body, specialised: with frozen rows among the eight, or none. */
 __attribute__((target("avx512f,avx512dq"))) static void
@@ -2084,7 +2078,7 @@ __attribute__((target("avx2"))) static inline unsigned nonfinite4(__m256d x) {
 /* The primitives of finish_lanes.h for four lanes (AVX2, CPUs without
  * AVX-512): masks are bits, made vectors of lanes where an instruction
  * takes one. */
-#define SD_V4 __attribute__((target("avx2"))) static inline
+#define SD_V4 __attribute__((target("avx2"), always_inline)) static inline
 SD_V4 __m256d v4_set1(double x) { return _mm256_set1_pd(x); }
 SD_V4 __m256d v4_zero(void) { return _mm256_setzero_pd(); }
 SD_V4 __m256d v4_add(__m256d x, __m256d y) { return _mm256_add_pd(x, y); }
@@ -2166,12 +2160,6 @@ SD_V4 void v4_store_rows(double *P, double *F, size_t i0, unsigned flying, __m25
 #define FL(name) v4_##name
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
 #include "finish_lanes.h"
-#undef FL_LANES
-#undef FL_BODY
-#undef FL_TARGET
-#undef FL_V
-#undef FL
-#undef FL_CMP
 
 /* finish4_body, specialised: with frozen rows among the four, or none. */
 __attribute__((target("avx2"))) static void
@@ -2348,284 +2336,125 @@ static inline void block_spin(double (*u)[CB], int t, const sd_dem_arrays *a, si
 /* An all-zero packed row: what a skipped lane reads (no contact, no approach) */
 static const _Alignas(64) double zero_row[PK];
 
-/* hertz_pairs for pairs [q0, q1) of the list of one thread summed into F
- * (sink->F, no rates), or with `owned` for entries [q0, q1) of an owner list
- * (list: 4 q + sides, sd_dem_owned; the partners of shared entries from
- * their ghosts when sink->ghost; block_cost as hertz_pairs): eight listed
- * pairs at a time. Their rows are read as the rows of an 8 x 8 block and transposed;
- * separation, contact test, spring release and the test of the approach
- * notes are computed in lanes with the scalar code's operations in its
- * order; the contacts are compressed into the block. A pair passing the
- * vector test of note_approach (taken with the notes as they were before
- * the eight, so a superset: the notes only tighten) is noted by the scalar
- * code; the notes are minima and maxima, the same in any order. The
- * constants of a pair of another radius or material are taken by
- * memo_consts. Why: the scalar loop was bound by its instruction count, as
- * the finishing pass was (module README, "Particle passes"). */
-__attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) size_t
-hertz_pairs8_body(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const uint64_t *list,
-                  size_t q0, size_t q1, double dt_hist, contact_block *b, pair_sink *sink,
-                  step_stats *st, double *block_cost, const int rot, const int hist_on,
-                  const int owned) {
-  size_t skipped = 0;
-  block_tally tally = {SIZE_MAX, 0.0};
-  const uint8_t *coast = a->coast;
-  const int32_t *frozen = a->frozen;
-  pair_memo memo;
-  memo_init(&memo);
-  memset(b, 0, sizeof *b);          /* block_flush8 computes whole vectors */
-  const double margin = 1.0 + 1e-9; /* note_approach's */
-  const __m512d zero = _mm512_setzero_pd();
+/* The pair loop's primitives for eight lanes (AVX-512), with those of the
+ * finishing pass (pairs_lanes.h). */
+#define SD_V8 __attribute__((target("avx512f,avx512dq"), always_inline)) static inline
+/* out[c]: component c of the eight doubles at p[l] + off, lane l */
+SD_V8 void v8_rows(const double *const p[8], int off, __m512d out[8]) {
+  for (int l = 0; l < 8; l++)
+    out[l] = _mm512_load_pd(p[l] + off);
+  transpose8(out);
+}
+SD_V8 __m512d v8_min_image(__m512d d, double length, int periodic) {
+  return min_image8(d, length, periodic);
+}
+/* the lanes of keep, in lane order, at p (eight written) */
+SD_V8 void v8_compress(double *p, unsigned keep, __m512d x) {
+  compress_store8(p, (__mmask8)keep, x);
+}
+SD_V8 void v8_compress_u64(size_t *p, unsigned keep, const uint64_t *from) {
+  _mm512_storeu_si512(p, _mm512_maskz_compress_epi64((__mmask8)keep, _mm512_loadu_si512(from)));
+}
+/* first + l for the lanes l of keep */
+SD_V8 void v8_compress_seq(size_t *p, unsigned keep, size_t first) {
   const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
-  for (size_t e = q0; e < q1; e += 8) {
-    const int cnt = q1 - e < 8 ? (int)(q1 - e) : 8;
-    const __mmask8 live = (__mmask8)(cnt == 8 ? 0xff : (1u << cnt) - 1u);
-    const double *pi[8], *pj[8];
-    uint64_t ii[8], jj[8], qq[8];
-    unsigned char sides[8];
-    unsigned skip = 0;
-    unsigned shared = 0;            /* lanes of a pair shared with another thread */
-    for (int l = cnt; l < 8; l++) { /* past the range: lanes that read a zero row */
-      pi[l] = pj[l] = zero_row;
-      ii[l] = jj[l] = qq[l] = 0;
-      sides[l] = 3u;
-    }
-    for (int l = 0; l < cnt; l++) {
-      const size_t el = e + (size_t)l;
-      const size_t q = owned ? (size_t)(list[el] >> 2) : el;
-      const unsigned side = owned ? (unsigned)(list[el] & 3u) : 3u;
-      /* an owner list's rows in entry order: no load through q */
-      const slsdem_pair *rows = owned ? sink->entry_pairs : a->pairs;
-      size_t i = (size_t)rows[el].i, j = (size_t)rows[el].j;
-      if (el + PREFETCH_AHEAD < q1) { /* both lines of the row */
-        const double *pa = P + PK * (size_t)rows[el + PREFETCH_AHEAD].j;
-        __builtin_prefetch(pa);
-        __builtin_prefetch(pa + 8);
-      }
-      /* coasting: apart and not closing; both frozen: skipped, rows not read
-       * (selects, not branches: the test is a coin toss in a freezing bed) */
-      unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
-      if (frozen)
-        sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
-      skip |= sk << l;
-      pi[l] = sk ? zero_row : P + PK * i;
-      pj[l] = sk ? zero_row : P + PK * j;
-      ii[l] = i;
-      jj[l] = j;
-      if (!owned)
-        continue;
-      qq[l] = q;
-      sides[l] = (unsigned char)side;
-      shared |= (side != 3u) << l;
-      if (block_cost)
-        tally_add(&tally, block_cost, i, j, side, (int)sk);
-      if (sink->ghost && side != 3u && !sk) { /* the partner's copy */
-        const double *g = sink->ghost + SD_DEM_GHOST_DOUBLES * sink->entry_slot[el];
-        if (side == 1u)
-          pj[l] = g;
-        else
-          pi[l] = g;
-      }
-    }
-    /* lanes whose partner is a ghost: the shared ones read, when there are ghosts */
-    const unsigned ghosts = owned && sink->ghost ? shared & ~skip : 0u;
-    skipped += (size_t)__builtin_popcount(skip);
-    /* the springs of the eight at one place: pairs [e, e + 8), or in an
-     * owner list, when the eight are one thread's alone and their pairs
-     * follow each other (entries keep the list's order: often so) */
-    size_t spring0 = e;
-    int springs_run = 1;
-    if (owned) {
-      spring0 = (size_t)qq[0];
-      springs_run = !shared && (size_t)qq[cnt - 1] - spring0 == (size_t)(cnt - 1);
-    }
-    const __mmask8 act = (__mmask8)(live & ~skip);
-    if (!act)
-      continue;
-    /* xi[c], xj[c]: x, y, z, r, mass, material, frozen, half-step vx of the rows i, j */
-    __m512d xi[8], xj[8];
-    for (int l = 0; l < 8; l++) {
-      xi[l] = _mm512_load_pd(pi[l]);
-      xj[l] = _mm512_load_pd(pj[l]);
-    }
-    transpose8(xi);
-    transpose8(xj);
-    const __m512d dx = min_image8(_mm512_sub_pd(xj[0], xi[0]), m->length[0], m->periodic[0]);
-    const __m512d dy = min_image8(_mm512_sub_pd(xj[1], xi[1]), m->length[1], m->periodic[1]);
-    const __m512d dz = min_image8(_mm512_sub_pd(xj[2], xi[2]), m->length[2], m->periodic[2]);
-    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
-                                     _mm512_mul_pd(dz, dz));
-    const __m512d rs = _mm512_add_pd(xi[3], xj[3]);
-    const __m512d rs2 = _mm512_mul_pd(rs, rs);
-    /* in contact: !(d2 >= rs^2) and d2 != 0, as the scalar test */
-    const __mmask8 touch = (__mmask8)(act & _mm512_cmp_pd_mask(d2, rs2, _CMP_NGE_UQ) &
-                                      _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ));
-    const __mmask8 apart = (__mmask8)(act & ~touch);
-    /* vi[c], vj[c]: predicted velocity (3) and spin (3), half-step vy, vz */
-    __m512d vi[8], vj[8];
-    for (int l = 0; l < 8; l++) {
-      vi[l] = _mm512_load_pd(pi[l] + PK_VP);
-      vj[l] = _mm512_load_pd(pj[l] + PK_VP);
-    }
-    transpose8(vi);
-    transpose8(vj);
-    const __m512d rvx = _mm512_sub_pd(vi[0], vj[0]), rvy = _mm512_sub_pd(vi[1], vj[1]),
-                  rvz = _mm512_sub_pd(vi[2], vj[2]);
-    if (apart) {
-      const __mmask8 lost = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, rs2, _CMP_GE_OQ));
-      if (hist_on && lost && !springs_run) { /* contact lost: spring released */
-        for (unsigned left = lost; left; left &= left - 1u) {
-          int l = __builtin_ctz(left);
-          spring_store(a, sink, (size_t)qq[l], sides[l], 0.0, 0.0, 0.0);
-        }
-      } else if (hist_on && lost) {
-        _mm512_mask_storeu_pd(a->hx + spring0, lost, zero);
-        _mm512_mask_storeu_pd(a->hy + spring0, lost, zero);
-        _mm512_mask_storeu_pd(a->hz + spring0, lost, zero);
-      }
-      const __mmask8 away = (__mmask8)(apart & _mm512_cmp_pd_mask(d2, zero, _CMP_GT_OQ));
-      if (away) {
-        const __m512d dot = _mm512_add_pd(
-            _mm512_add_pd(_mm512_mul_pd(dx, rvx), _mm512_mul_pd(dy, rvy)), _mm512_mul_pd(dz, rvz));
-        const __m512d av = _mm512_set1_pd(st->approach_v);
-        const __mmask8 speed =
-            _mm512_cmp_pd_mask(_mm512_mul_pd(_mm512_mul_pd(dot, dot), _mm512_set1_pd(margin)),
-                               _mm512_mul_pd(_mm512_mul_pd(av, av), d2), _CMP_GT_OQ);
-        const __m512d reach = _mm512_mul_pd(
-            _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), dot), _mm512_set1_pd(st->horizon)),
-            _mm512_set1_pd(margin));
-        const __mmask8 near = _mm512_cmp_pd_mask(_mm512_sub_pd(d2, rs2), reach, _CMP_NGE_UQ);
-        unsigned note =
-            (unsigned)(away & _mm512_cmp_pd_mask(dot, zero, _CMP_GT_OQ) & (speed | near));
-        if (note) {
-          double ldx[8], ldy[8], ldz[8], ld2[8], lrs[8];
-          _mm512_storeu_pd(ldx, dx);
-          _mm512_storeu_pd(ldy, dy);
-          _mm512_storeu_pd(ldz, dz);
-          _mm512_storeu_pd(ld2, d2);
-          _mm512_storeu_pd(lrs, rs);
-          for (; note; note &= note - 1u) {
-            int l = __builtin_ctz(note);
-            note_approach(st, ldx[l], ldy[l], ldz[l], ld2[l], lrs[l], pi[l] + PK_VP, pj[l] + PK_VP);
-          }
-        }
-      }
-    }
-    if (!touch)
-      continue;
-    if (b->n > CB - 8)
-      block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
-    const int k = b->n, added = __builtin_popcount(touch);
-    if (owned) {
-      _mm512_storeu_si512(b->q + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(qq)));
-      int t = k;
-      for (unsigned left = touch; left; left &= left - 1u, t++)
-        b->side[t] = sides[__builtin_ctz(left)];
-    } else
-      _mm512_storeu_si512(b->q + k,
-                          _mm512_maskz_compress_epi64(
-                              touch, _mm512_add_epi64(_mm512_set1_epi64((long long)e), lane)));
-    _mm512_storeu_si512(b->i + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(ii)));
-    _mm512_storeu_si512(b->j + k, _mm512_maskz_compress_epi64(touch, _mm512_loadu_si512(jj)));
-    /* the rate stays unset, and the side with one thread's pairs: block_flush8
-     * then adds both sides, and it has no rates */
-    compress_store8(b->dx + k, touch, dx);
-    compress_store8(b->dy + k, touch, dy);
-    compress_store8(b->dz + k, touch, dz);
-    compress_store8(b->d2 + k, touch, d2);
-    compress_store8(b->ri + k, touch, xi[3]);
-    compress_store8(b->rj + k, touch, xj[3]);
-    /* the constants: the memo's for all (a monodisperse bed), else pair by pair */
-    const __mmask8 same = _mm512_cmp_pd_mask(xi[3], _mm512_set1_pd(memo.ri), _CMP_EQ_OQ) &
-                          _mm512_cmp_pd_mask(xj[3], _mm512_set1_pd(memo.rj), _CMP_EQ_OQ) &
-                          _mm512_cmp_pd_mask(xi[5], _mm512_set1_pd((double)memo.mi), _CMP_EQ_OQ) &
-                          _mm512_cmp_pd_mask(xj[5], _mm512_set1_pd((double)memo.mj), _CMP_EQ_OQ);
-    if ((same & touch) == touch) {
-      _mm512_storeu_pd(b->kn + k, _mm512_set1_pd(memo.k.kn));
-      _mm512_storeu_pd(b->cn + k, _mm512_set1_pd(memo.k.cn));
-      _mm512_storeu_pd(b->kt + k, _mm512_set1_pd(memo.k.kt));
-      _mm512_storeu_pd(b->ct + k, _mm512_set1_pd(memo.k.ct));
-      _mm512_storeu_pd(b->mu + k, _mm512_set1_pd(memo.k.mu));
-      _mm512_storeu_pd(b->ms + k, _mm512_set1_pd(memo.k.m_star));
-    } else {
-      int t = k;
-      for (unsigned left = touch; left; left &= left - 1u, t++) {
-        int l = __builtin_ctz(left);
-        (void)memo_consts(m, &memo, pi[l], pj[l]);
-        block_consts(b, t, &memo.k);
-      }
-    }
-    compress_store8(b->v[0] + k, touch, rvx);
-    compress_store8(b->v[1] + k, touch, rvy);
-    compress_store8(b->v[2] + k, touch, rvz);
-    if (rot)
-      for (int c = 0; c < 3; c++) {
-        compress_store8(b->wi[c] + k, touch, vi[3 + c]);
-        compress_store8(b->wj[c] + k, touch, vj[3 + c]);
-      }
-    if (hist_on && !springs_run) { /* the springs of the listed pairs, one by one */
-      int t = k;
-      for (unsigned left = touch; left; left &= left - 1u, t++) {
-        size_t q = (size_t)qq[__builtin_ctz(left)];
-        b->hx[t] = a->hx[q];
-        b->hy[t] = a->hy[q];
-        b->hz[t] = a->hz[q];
-      }
-    } else if (hist_on) {
-      compress_store8(b->hx + k, touch, _mm512_maskz_loadu_pd(live, a->hx + spring0));
-      compress_store8(b->hy + k, touch, _mm512_maskz_loadu_pd(live, a->hy + spring0));
-      compress_store8(b->hz + k, touch, _mm512_maskz_loadu_pd(live, a->hz + spring0));
-    }
-    if (hist_on) {
-      /* the half-step velocities from the rows (row_prepare), the spins from the fields */
-      compress_store8(b->u[0] + k, touch, _mm512_sub_pd(xi[7], xj[7]));
-      compress_store8(b->u[1] + k, touch, _mm512_sub_pd(vi[6], vj[6]));
-      compress_store8(b->u[2] + k, touch, _mm512_sub_pd(vi[7], vj[7]));
-      if (rot) {
-        int t = k;
-        for (unsigned left = touch; left; left &= left - 1u, t++) {
-          int l = __builtin_ctz(left);
-          size_t i = (size_t)ii[l], j = (size_t)jj[l];
-          /* a partner's half-step spin from its ghost (pack_ghosts) */
-          const unsigned from_ghost = owned ? (ghosts >> l & 1u) * sides[l] : 0u;
-          block_spin(b->ui, t, a, i, from_ghost == 2u ? pi[l] : NULL);
-          block_spin(b->uj, t, a, j, from_ghost == 1u ? pj[l] : NULL);
-        }
-      }
-    }
-    b->n = k + added;
-  }
+  _mm512_storeu_si512(
+      p, _mm512_maskz_compress_epi64((__mmask8)keep,
+                                     _mm512_add_epi64(_mm512_set1_epi64((long long)first), lane)));
+}
+/* the lanes of bits from p, zeros in the others (not read) */
+SD_V8 __m512d v8_maskload(unsigned bits, const double *p) {
+  return _mm512_maskz_loadu_pd((__mmask8)bits, p);
+}
+SD_V8 void v8_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
+                    double dt_hist, pair_sink *sink, step_stats *st, int owned) {
   block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
-  if (owned && block_cost)
-    tally_end(&tally, block_cost);
-  return q1 - q0 - skipped; /* the pairs whose rows were read */
 }
+#undef SD_V8
 
-/* hertz_pairs8_body, specialised on spin and tangential history, for one
- * thread's pairs (list NULL) or an owner list. */
-__attribute__((target("avx512f,avx512dq"))) static size_t
-hertz_pairs8(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const uint64_t *list,
-             size_t q0, size_t q1, double dt_hist, int rot, contact_block *b, pair_sink *sink,
-             step_stats *st, double *block_cost) {
-  const int hist_on = a->hx != NULL;
-#define SD_DEM_PAIRS8(R, H, O)                                                                     \
-  hertz_pairs8_body(m, a, P, list, q0, q1, dt_hist, b, sink, st, block_cost, R, H, O)
-#define SD_DEM_PAIRS8_OF(O)                                                                        \
-  do {                                                                                             \
-    if (rot && hist_on)                                                                            \
-      return SD_DEM_PAIRS8(1, 1, O);                                                               \
-    if (rot)                                                                                       \
-      return SD_DEM_PAIRS8(1, 0, O);                                                               \
-    if (hist_on)                                                                                   \
-      return SD_DEM_PAIRS8(0, 1, O);                                                               \
-    return SD_DEM_PAIRS8(0, 0, O);                                                                 \
-  } while (0)
-  if (list)
-    SD_DEM_PAIRS8_OF(1);
-  SD_DEM_PAIRS8_OF(0);
-#undef SD_DEM_PAIRS8_OF
-#undef SD_DEM_PAIRS8
+#define FL_LANES 8
+#define FL_PAIRS_BODY hertz_pairs8_body
+#define FL_PAIRS hertz_pairs8
+#define FL_TARGET __attribute__((target("avx512f,avx512dq")))
+#define FL_V __m512d
+#define FL(name) v8_##name
+#define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
+#define FL_SIDES 0 /* block_flush8 adds both sides of one thread's pairs */
+#include "pairs_lanes.h"
+
+/* The pair loop's primitives for four lanes (AVX2), with those of the
+ * finishing pass (pairs_lanes.h). A compress is a permutation of the
+ * vector's 32-bit halves from a table, the lanes past the kept ones zeroed. */
+static const _Alignas(32) int32_t compress4_index[16][8] = {
+    {0, 0, 0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0, 0, 0}, {2, 3, 0, 0, 0, 0, 0, 0},
+    {0, 1, 2, 3, 0, 0, 0, 0}, {4, 5, 0, 0, 0, 0, 0, 0}, {0, 1, 4, 5, 0, 0, 0, 0},
+    {2, 3, 4, 5, 0, 0, 0, 0}, {0, 1, 2, 3, 4, 5, 0, 0}, {6, 7, 0, 0, 0, 0, 0, 0},
+    {0, 1, 6, 7, 0, 0, 0, 0}, {2, 3, 6, 7, 0, 0, 0, 0}, {0, 1, 2, 3, 6, 7, 0, 0},
+    {4, 5, 6, 7, 0, 0, 0, 0}, {0, 1, 4, 5, 6, 7, 0, 0}, {2, 3, 4, 5, 6, 7, 0, 0},
+    {0, 1, 2, 3, 4, 5, 6, 7}};
+#define SD_V4 __attribute__((target("avx2"), always_inline)) static inline
+/* out[c]: component c of the eight doubles at p[l] + off, lane l */
+SD_V4 void v4_rows(const double *const p[4], int off, __m256d out[8]) {
+  for (int l = 0; l < 4; l++) {
+    out[l] = _mm256_load_pd(p[l] + off);
+    out[4 + l] = _mm256_load_pd(p[l] + off + 4);
+  }
+  transpose4(out);
+  transpose4(out + 4);
 }
+/* slsdem_min_image in lanes (the two tests on the separation before either correction) */
+SD_V4 __m256d v4_min_image(__m256d d, double length, int periodic) {
+  if (!periodic)
+    return d;
+  const __m256d l = _mm256_set1_pd(length);
+  const __m256d above = _mm256_cmp_pd(d, _mm256_set1_pd(0.5 * length), _CMP_GT_OQ);
+  const __m256d below = _mm256_cmp_pd(d, _mm256_set1_pd(-0.5 * length), _CMP_LT_OQ);
+  d = _mm256_blendv_pd(d, _mm256_sub_pd(d, l), above);
+  return _mm256_blendv_pd(d, _mm256_add_pd(d, l), below);
+}
+/* the kept 64-bit lanes of x in lane order, zeros after them */
+SD_V4 __m256i v4_compress_bits(unsigned keep, __m256i x) {
+  const __m256i idx = _mm256_load_si256((const __m256i *)(const void *)compress4_index[keep & 15u]);
+  const __m256i moved = _mm256_permutevar8x32_epi32(x, idx);
+  const __m256i count = _mm256_set1_epi64x(__builtin_popcount(keep & 15u));
+  const __m256i lane = _mm256_set_epi64x(3, 2, 1, 0);
+  return _mm256_and_si256(moved, _mm256_cmpgt_epi64(count, lane));
+}
+/* the lanes of keep, in lane order, at p (four written) */
+SD_V4 void v4_compress(double *p, unsigned keep, __m256d x) {
+  _mm256_storeu_pd(p, _mm256_castsi256_pd(v4_compress_bits(keep, _mm256_castpd_si256(x))));
+}
+SD_V4 void v4_compress_u64(size_t *p, unsigned keep, const uint64_t *from) {
+  _mm256_storeu_si256((__m256i *)(void *)p,
+                      v4_compress_bits(keep, _mm256_loadu_si256((const void *)from)));
+}
+/* first + l for the lanes l of keep */
+SD_V4 void v4_compress_seq(size_t *p, unsigned keep, size_t first) {
+  const __m256i seq =
+      _mm256_add_epi64(_mm256_set1_epi64x((long long)first), _mm256_set_epi64x(3, 2, 1, 0));
+  _mm256_storeu_si256((__m256i *)(void *)p, v4_compress_bits(keep, seq));
+}
+/* the lanes of bits from p, zeros in the others (not read) */
+SD_V4 __m256d v4_maskload(unsigned bits, const double *p) {
+  return _mm256_maskload_pd(p, _mm256_castpd_si256(lanes_of4(bits)));
+}
+/* the scalar scatter, after the AVX2 kernel (both sides or an owner list's, by side) */
+SD_V4 void v4_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
+                    double dt_hist, pair_sink *sink, step_stats *st, int owned) {
+  (void)owned;
+  block_flush(m, b, contact_block_avx2, a, rot, hist_on, dt_hist, sink, st, NULL);
+}
+#undef SD_V4
+
+#define FL_LANES 4
+#define FL_PAIRS_BODY hertz_pairs4_body
+#define FL_PAIRS hertz_pairs4
+#define FL_TARGET __attribute__((target("avx2")))
+#define FL_V __m256d
+#define FL(name) v4_##name
+#define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
+#define FL_SIDES 1 /* block_flush reads every contact's side */
+#include "pairs_lanes.h"
 #endif
 
 /* Pass 3 over rows [r0, r1): completes v_n from the new forces, takes the
@@ -2919,10 +2748,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
         pair_e += pe[q];
   } else if (blocked) {
     contact_block b;
+    memset(&b, 0, sizeof b); /* hertz_pairs8, hertz_pairs4 */
     pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
 #ifdef SD_DEM_DISPATCH
     if (kernel == contact_block_avx512)
       (void)hertz_pairs8(m, a, P, NULL, 0, np, dt_hist, rot, &b, &sink, &st, NULL);
+    else if (kernel == contact_block_avx2)
+      (void)hertz_pairs4(m, a, P, NULL, 0, np, dt_hist, rot, &b, &sink, &st, NULL);
     else
 #endif
       hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, NULL);
@@ -2978,6 +2810,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       stats_init(&local);
       local.horizon = horizon;
       contact_block b;
+      memset(&b, 0, sizeof b); /* hertz_pairs8, hertz_pairs4 */
       for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size()) {
         double t0 = wall_seconds();
         pair_sink sink = {F,
@@ -2996,6 +2829,9 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
 #ifdef SD_DEM_DISPATCH
         if (kernel == contact_block_avx512)
           (void)hertz_pairs8(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, &b,
+                             &sink, &local, step_cost);
+        else if (kernel == contact_block_avx2)
+          (void)hertz_pairs4(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, &b,
                              &sink, &local, step_cost);
         else
 #endif

@@ -7,7 +7,7 @@
  *              storeu, blend, maskstore, nonfinite, mat, flags, forces,
  *              store_rows; FL_CMP(a, b, predicate): bits of the lanes where
  *              it holds);
- * masks are bits (bit k: lane k) for every width.
+ * masks are bits (bit k: lane k) for every width. It undefines them at its end.
  *
  * finish_rows for the rows [i0, i0 + FL_LANES) (in free flight, frozen or
  * neither), all of the memo's inertia, in one rate, without a blade: the
@@ -165,3 +165,11 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
   L.touch = touch;
   lanes_finish(m, a, i0, FL_LANES, &L, h, rot, P, F, memo, out);
 }
+
+/* the parameters are the next inclusion's to define */
+#undef FL_LANES
+#undef FL_BODY
+#undef FL_TARGET
+#undef FL_V
+#undef FL
+#undef FL_CMP
