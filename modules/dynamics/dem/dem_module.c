@@ -88,8 +88,8 @@ static const slsdem_param_spec dem_params[] = {
      "spring-dashpot"},
     {"simd", SLSDEM_PARAM_CHOICE, "auto", 0, 0, 0, "auto|avx512|avx2|baseline", NULL,
      "vector instructions of the contact kernel, of the pair loop (eight pairs at a time with "
-     "avx512, on one thread or on threads that own their rows) and of the pass after it (eight "
-     "grains at a time with avx512): "
+     "avx512, four with avx2, on one thread or on threads that own their rows) and of the pass "
+     "after it (eight grains at a time with avx512, four with avx2): "
      "auto takes the widest this CPU has; the others force one (for benchmarks and tests). "
      "Every choice gives the same bits"},
     {"ghosts", SLSDEM_PARAM_BOOL, "false", 0, 0, 0, NULL, NULL,
