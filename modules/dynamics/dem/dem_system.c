@@ -2198,125 +2198,49 @@ min_image8(__m512d d, double length, int periodic) {
   return _mm512_mask_add_pd(d, below, d, l);
 }
 
-/* block_flush for a block of pairs summed into F (sink->F, no rates): the
- * kernel, then each contact's force and torques added into its rows in
- * block order, as add_on_i and add_on_j do: both rows, or with `owned` the
- * rows of its side (sd_dem_owned; the springs stored by spring_store). The
- * rows are added as vectors (the unused lanes add -0.0, which leaves every
- * value as it is), and a run of contacts on one row i is summed in a
- * register: the same additions in the same order. */
-__attribute__((target("avx512f,avx512dq"))) static inline __attribute__((always_inline)) void
-block_flush8_body(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
-                  double dt_hist, pair_sink *sink, step_stats *st, const int owned) {
-  const int n = b->n;
-  if (n == 0)
-    return;
-  /* whole vectors: the lanes past n hold earlier contacts of this step or
-   * zeros (hertz_pairs8_body), are computed and not read; the kernel's
-   * scalar remainder was among its hottest instructions (perf annotate) */
-  b->n = (n + 7) & ~7;
-  contact_block_avx512(b, m->clamp, rot, hist_on, dt_hist);
-  b->n = n;
-  if (hist_on && owned)
-    for (int k = 0; k < n; k++)
-      spring_store(a, sink, b->q[k], b->side[k], b->hx[k], b->hy[k], b->hz[k]);
-  else if (hist_on)
-    for (int k = 0; k < n; k++) {
-      size_t q = b->q[k];
-      a->hx[q] = b->hx[k];
-      a->hy[q] = b->hy[k];
-      a->hz[q] = b->hz[k];
-    }
-  double *F = sink->F;
+/* The scatter's primitives for eight lanes (AVX-512), with those of the
+ * finishing pass (flush_lanes.h): a force row is one vector. */
+#define SD_V8 __attribute__((target("avx512f,avx512dq"), always_inline)) static inline
+SD_V8 void v8_kernel(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
+  contact_block_avx512(b, clamp, rot, hist_on, dt_hist);
+}
+/* ri[l], rj[l]: what contact k0 + l adds to its rows i and j (fj -= f is
+ * fj += -f; -0.0 where nothing is added) */
+SD_V8 void v8_contact_rows(const contact_block *b, int k0, int rot, __m512d ri[8], __m512d rj[8]) {
   const __m512d neg0 = _mm512_set1_pd(-0.0);
-  __m512d v_eq2 = _mm512_set1_pd(st->v_eq2), max_ov = _mm512_set1_pd(st->max_ov);
-  __m512d acc = neg0;
-  size_t row = SIZE_MAX; /* the row summed in acc */
-  double energy = sink->energy;
-  long long counted = 0; /* a shared pair counts once: on the side of its i */
-  for (int k0 = 0; k0 < n; k0 += 8) {
-    const int cnt = n - k0 < 8 ? n - k0 : 8;
-    const __mmask8 live = (__mmask8)(cnt == 8 ? 0xff : (1u << cnt) - 1u);
-    /* the largest speed and overlap: a maximum, the same in any order */
-    __m512d w = _mm512_loadu_pd(b->veq2 + k0), o = _mm512_loadu_pd(b->ov + k0);
-    v_eq2 = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(live, w, v_eq2, _CMP_GT_OQ), v_eq2, w);
-    max_ov = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(live, o, max_ov, _CMP_GT_OQ), max_ov, o);
-    /* ri[l]: what contact k0 + l adds to its row i, rj[l] to its row j
-     * (the block's lanes past n are read, not used) */
-    __m512d ri[8], rj[8];
-    for (int c = 0; c < 3; c++) {
-      const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
-      ri[c] = _mm512_loadu_pd(f + k0);
-      rj[c] = _mm512_xor_pd(ri[c], neg0); /* fj -= f is fj += -f */
-    }
-    for (int c = 3; c < 8; c++)
-      ri[c] = rj[c] = neg0;
-    if (rot) {
-      ri[3] = _mm512_loadu_pd(b->tix + k0);
-      ri[4] = _mm512_loadu_pd(b->tiy + k0);
-      ri[5] = _mm512_loadu_pd(b->tiz + k0);
-      rj[3] = _mm512_loadu_pd(b->tjx + k0);
-      rj[4] = _mm512_loadu_pd(b->tjy + k0);
-      rj[5] = _mm512_loadu_pd(b->tjz + k0);
-    }
-    transpose8(ri);
-    transpose8(rj);
-    for (int l = 0; l < cnt; l++) {
-      const int k = k0 + l;
-      size_t i = b->i[k], j = b->j[k];
-      if (owned) { /* the rows of its side, each added in memory */
-        const unsigned side = b->side[k];
-        if (side & 1u) {
-          double *fi = F + FK * i;
-          _mm512_store_pd(fi, _mm512_add_pd(_mm512_load_pd(fi), ri[l]));
-          energy += b->e[k];
-          counted++;
-        }
-        if (side & 2u) {
-          double *fj = F + FK * j;
-          _mm512_store_pd(fj, _mm512_add_pd(_mm512_load_pd(fj), rj[l]));
-        }
-        continue;
-      }
-      if (i != row) {
-        if (row != SIZE_MAX)
-          _mm512_store_pd(F + FK * row, acc);
-        row = i;
-        acc = _mm512_load_pd(F + FK * row);
-      }
-      acc = _mm512_add_pd(acc, ri[l]);
-      energy += b->e[k];
-      counted++;
-      double *fj = F + FK * j; /* j != i: never the row in acc */
-      _mm512_store_pd(fj, _mm512_add_pd(_mm512_load_pd(fj), rj[l]));
-    }
+  for (int c = 0; c < 3; c++) {
+    const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
+    ri[c] = _mm512_loadu_pd(f + k0);
+    rj[c] = _mm512_xor_pd(ri[c], neg0);
   }
-  if (row != SIZE_MAX)
-    _mm512_store_pd(F + FK * row, acc);
-  sink->energy = energy;
-  double lanes_v[8], lanes_o[8];
-  _mm512_storeu_pd(lanes_v, v_eq2);
-  _mm512_storeu_pd(lanes_o, max_ov);
-  for (int l = 0; l < 8; l++) {
-    if (lanes_v[l] > st->v_eq2)
-      st->v_eq2 = lanes_v[l];
-    if (lanes_o[l] > st->max_ov)
-      st->max_ov = lanes_o[l];
+  for (int c = 3; c < 8; c++)
+    ri[c] = rj[c] = neg0;
+  if (rot) {
+    ri[3] = _mm512_loadu_pd(b->tix + k0);
+    ri[4] = _mm512_loadu_pd(b->tiy + k0);
+    ri[5] = _mm512_loadu_pd(b->tiz + k0);
+    rj[3] = _mm512_loadu_pd(b->tjx + k0);
+    rj[4] = _mm512_loadu_pd(b->tjy + k0);
+    rj[5] = _mm512_loadu_pd(b->tjz + k0);
   }
-  st->contacts += counted;
-  b->n = 0;
+  transpose8(ri);
+  transpose8(rj);
 }
+SD_V8 __m512d v8_row_load(const double *p) { return _mm512_load_pd(p); }
+SD_V8 void v8_row_store(double *p, __m512d r) { _mm512_store_pd(p, r); }
+SD_V8 __m512d v8_row_add(__m512d x, __m512d y) { return _mm512_add_pd(x, y); }
+SD_V8 __m512d v8_row_neg0(void) { return _mm512_set1_pd(-0.0); }
+#undef SD_V8
 
-/* block_flush8_body, specialised: one thread's pairs (both sides), or an
- * owner list's. */
-__attribute__((target("avx512f,avx512dq"))) static void
-block_flush8(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
-             double dt_hist, pair_sink *sink, step_stats *st, int owned) {
-  if (owned)
-    block_flush8_body(m, b, a, rot, hist_on, dt_hist, sink, st, 1);
-  else
-    block_flush8_body(m, b, a, rot, hist_on, dt_hist, sink, st, 0);
-}
+#define FL_LANES 8
+#define FL_FLUSH_BODY block_flush8_body
+#define FL_FLUSH block_flush8
+#define FL_TARGET __attribute__((target("avx512f,avx512dq")))
+#define FL_V __m512d
+#define FL_ROW __m512d
+#define FL(name) v8_##name
+#define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
+#include "flush_lanes.h"
 
 /* Stores lanes `keep` of v, in lane order, at p (eight doubles written). */
 __attribute__((target("avx512f,avx512dq"))) static inline void
@@ -2438,11 +2362,80 @@ SD_V4 void v4_compress_seq(size_t *p, unsigned keep, size_t first) {
 SD_V4 __m256d v4_maskload(unsigned bits, const double *p) {
   return _mm256_maskload_pd(p, _mm256_castpd_si256(lanes_of4(bits)));
 }
-/* the scalar scatter, after the AVX2 kernel (both sides or an owner list's, by side) */
+#undef SD_V4
+
+/* The scatter's primitives for four lanes (AVX2): a force row is two vectors. */
+#define SD_V4 __attribute__((target("avx2"), always_inline)) static inline
+typedef struct row4 {
+  __m256d lo, hi;
+} row4;
+SD_V4 void v4_kernel(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
+  contact_block_avx2(b, clamp, rot, hist_on, dt_hist);
+}
+/* ri[l], rj[l]: what contact k0 + l adds to its rows i and j (fj -= f is
+ * fj += -f; -0.0 where nothing is added) */
+SD_V4 void v4_contact_rows(const contact_block *b, int k0, int rot, row4 ri[4], row4 rj[4]) {
+  const __m256d neg0 = _mm256_set1_pd(-0.0);
+  __m256d on_i[8], on_j[8];
+  for (int c = 0; c < 3; c++) {
+    const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
+    on_i[c] = _mm256_loadu_pd(f + k0);
+    on_j[c] = _mm256_xor_pd(on_i[c], neg0);
+  }
+  for (int c = 3; c < 8; c++)
+    on_i[c] = on_j[c] = neg0;
+  if (rot) {
+    on_i[3] = _mm256_loadu_pd(b->tix + k0);
+    on_i[4] = _mm256_loadu_pd(b->tiy + k0);
+    on_i[5] = _mm256_loadu_pd(b->tiz + k0);
+    on_j[3] = _mm256_loadu_pd(b->tjx + k0);
+    on_j[4] = _mm256_loadu_pd(b->tjy + k0);
+    on_j[5] = _mm256_loadu_pd(b->tjz + k0);
+  }
+  transpose4(on_i);
+  transpose4(on_i + 4);
+  transpose4(on_j);
+  transpose4(on_j + 4);
+  for (int l = 0; l < 4; l++) {
+    ri[l].lo = on_i[l];
+    ri[l].hi = on_i[4 + l];
+    rj[l].lo = on_j[l];
+    rj[l].hi = on_j[4 + l];
+  }
+}
+SD_V4 row4 v4_row_load(const double *p) {
+  row4 r = {_mm256_load_pd(p), _mm256_load_pd(p + 4)};
+  return r;
+}
+SD_V4 void v4_row_store(double *p, row4 r) {
+  _mm256_store_pd(p, r.lo);
+  _mm256_store_pd(p + 4, r.hi);
+}
+SD_V4 row4 v4_row_add(row4 x, row4 y) {
+  row4 r = {_mm256_add_pd(x.lo, y.lo), _mm256_add_pd(x.hi, y.hi)};
+  return r;
+}
+SD_V4 row4 v4_row_neg0(void) {
+  row4 r = {_mm256_set1_pd(-0.0), _mm256_set1_pd(-0.0)};
+  return r;
+}
+#undef SD_V4
+
+#define FL_LANES 4
+#define FL_FLUSH_BODY block_flush4_body
+#define FL_FLUSH block_flush4
+#define FL_TARGET __attribute__((target("avx2")))
+#define FL_V __m256d
+#define FL_ROW row4
+#define FL(name) v4_##name
+#define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
+#include "flush_lanes.h"
+
+/* the AVX2 kernel and scatter (both sides, or an owner list's by side) */
+#define SD_V4 __attribute__((target("avx2"), always_inline)) static inline
 SD_V4 void v4_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
                     double dt_hist, pair_sink *sink, step_stats *st, int owned) {
-  (void)owned;
-  block_flush(m, b, contact_block_avx2, a, rot, hist_on, dt_hist, sink, st, NULL);
+  block_flush4(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
 }
 #undef SD_V4
 
@@ -2453,7 +2446,7 @@ SD_V4 void v4_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, i
 #define FL_V __m256d
 #define FL(name) v4_##name
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
-#define FL_SIDES 1 /* block_flush reads every contact's side */
+#define FL_SIDES 0 /* block_flush4 adds both sides of one thread's pairs */
 #include "pairs_lanes.h"
 #endif
 
