@@ -2290,10 +2290,6 @@ SD_V8 void v8_compress_seq(size_t *p, unsigned keep, size_t first) {
 SD_V8 __m512d v8_maskload(unsigned bits, const double *p) {
   return _mm512_maskz_loadu_pd((__mmask8)bits, p);
 }
-SD_V8 void v8_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
-                    double dt_hist, pair_sink *sink, step_stats *st, int owned) {
-  block_flush8(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
-}
 #undef SD_V8
 
 #define FL_LANES 8
@@ -2303,7 +2299,7 @@ SD_V8 void v8_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, i
 #define FL_V __m512d
 #define FL(name) v8_##name
 #define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
-#define FL_SIDES 0 /* block_flush8 adds both sides of one thread's pairs */
+#define FL_PAIRS_FLUSH block_flush8
 #include "pairs_lanes.h"
 
 /* The pair loop's primitives for four lanes (AVX2), with those of the
@@ -2431,14 +2427,6 @@ SD_V4 row4 v4_row_neg0(void) {
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
 #include "flush_lanes.h"
 
-/* the AVX2 kernel and scatter (both sides, or an owner list's by side) */
-#define SD_V4 __attribute__((target("avx2"), always_inline)) static inline
-SD_V4 void v4_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
-                    double dt_hist, pair_sink *sink, step_stats *st, int owned) {
-  block_flush4(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
-}
-#undef SD_V4
-
 #define FL_LANES 4
 #define FL_PAIRS_BODY hertz_pairs4_body
 #define FL_PAIRS hertz_pairs4
@@ -2446,7 +2434,7 @@ SD_V4 void v4_flush(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, i
 #define FL_V __m256d
 #define FL(name) v4_##name
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
-#define FL_SIDES 0 /* block_flush4 adds both sides of one thread's pairs */
+#define FL_PAIRS_FLUSH block_flush4
 #include "pairs_lanes.h"
 #endif
 

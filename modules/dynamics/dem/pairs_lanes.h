@@ -3,9 +3,9 @@
  * after it has defined FL_PAIRS_BODY and FL_PAIRS (the names of the body and
  * of its specialisations), FL_TARGET, FL_LANES, FL_V and FL(name), the
  * width's primitives of finish_lanes.h and rows, min_image, compress,
- * compress_u64, compress_seq, maskload, flush, and FL_CMP; FL_SIDES: 1 if
- * the flush reads the side of one thread's pairs too. Masks are bits. It
- * undefines them at its end.
+ * compress_u64, compress_seq, maskload, FL_CMP, and FL_PAIRS_FLUSH (the
+ * width's kernel and scatter, flush_lanes.h). Masks are bits. It undefines
+ * them at its end.
  *
  * hertz_pairs for pairs [q0, q1) of the list of one thread summed into F
  * (sink->F, no rates), or with `owned` for entries [q0, q1) of an owner list
@@ -161,7 +161,7 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     if (!touch)
       continue;
     if (b->n > CB - 8)
-      FL(flush)(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
+      FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
     const int k = b->n, added = __builtin_popcount(touch);
     if (owned) {
       FL(compress_u64)(b->q + k, touch, qq);
@@ -170,8 +170,6 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
         b->side[t] = sides[__builtin_ctz(left)];
     } else {
       FL(compress_seq)(b->q + k, touch, e);
-      if (FL_SIDES) /* one thread's pairs: both sides (a flush that reads them) */
-        memset(b->side + k, 3, W);
     }
     FL(compress_u64)(b->i + k, touch, ii);
     FL(compress_u64)(b->j + k, touch, jj);
@@ -242,7 +240,7 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     }
     b->n = k + added;
   }
-  FL(flush)(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
+  FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
   if (owned && block_cost)
     tally_end(&tally, block_cost);
   return q1 - q0 - skipped; /* the pairs whose rows were read */
@@ -282,4 +280,4 @@ FL_TARGET static size_t FL_PAIRS(const sd_dem_model *m, sd_dem_arrays *a, const 
 #undef FL_V
 #undef FL
 #undef FL_CMP
-#undef FL_SIDES
+#undef FL_PAIRS_FLUSH
