@@ -2204,27 +2204,13 @@ min_image8(__m512d d, double length, int periodic) {
 SD_V8 void v8_kernel(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
   contact_block_avx512(b, clamp, rot, hist_on, dt_hist);
 }
-/* ri[l], rj[l]: what contact k0 + l adds to its rows i and j (fj -= f is
- * fj += -f; -0.0 where nothing is added) */
-SD_V8 void v8_contact_rows(const contact_block *b, int k0, int rot, __m512d ri[8], __m512d rj[8]) {
-  const __m512d neg0 = _mm512_set1_pd(-0.0);
-  for (int c = 0; c < 3; c++) {
-    const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
-    ri[c] = _mm512_loadu_pd(f + k0);
-    rj[c] = _mm512_xor_pd(ri[c], neg0);
-  }
-  for (int c = 3; c < 8; c++)
-    ri[c] = rj[c] = neg0;
-  if (rot) {
-    ri[3] = _mm512_loadu_pd(b->tix + k0);
-    ri[4] = _mm512_loadu_pd(b->tiy + k0);
-    ri[5] = _mm512_loadu_pd(b->tiz + k0);
-    rj[3] = _mm512_loadu_pd(b->tjx + k0);
-    rj[4] = _mm512_loadu_pd(b->tjy + k0);
-    rj[5] = _mm512_loadu_pd(b->tjz + k0);
-  }
-  transpose8(ri);
-  transpose8(rj);
+/* -x (the sign bit flipped: -0.0 for 0.0, as fj -= f gives) */
+SD_V8 __m512d v8_flip(__m512d x) { return _mm512_xor_pd(x, _mm512_set1_pd(-0.0)); }
+/* rows[l]: component c of on[c], lane l */
+SD_V8 void v8_to_rows(__m512d on[8], __m512d rows[8]) {
+  transpose8(on);
+  for (int l = 0; l < 8; l++)
+    rows[l] = on[l];
 }
 SD_V8 __m512d v8_row_load(const double *p) { return _mm512_load_pd(p); }
 SD_V8 void v8_row_store(double *p, __m512d r) { _mm512_store_pd(p, r); }
@@ -2368,35 +2354,15 @@ typedef struct row4 {
 SD_V4 void v4_kernel(contact_block *b, int clamp, int rot, int hist_on, double dt_hist) {
   contact_block_avx2(b, clamp, rot, hist_on, dt_hist);
 }
-/* ri[l], rj[l]: what contact k0 + l adds to its rows i and j (fj -= f is
- * fj += -f; -0.0 where nothing is added) */
-SD_V4 void v4_contact_rows(const contact_block *b, int k0, int rot, row4 ri[4], row4 rj[4]) {
-  const __m256d neg0 = _mm256_set1_pd(-0.0);
-  __m256d on_i[8], on_j[8];
-  for (int c = 0; c < 3; c++) {
-    const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
-    on_i[c] = _mm256_loadu_pd(f + k0);
-    on_j[c] = _mm256_xor_pd(on_i[c], neg0);
-  }
-  for (int c = 3; c < 8; c++)
-    on_i[c] = on_j[c] = neg0;
-  if (rot) {
-    on_i[3] = _mm256_loadu_pd(b->tix + k0);
-    on_i[4] = _mm256_loadu_pd(b->tiy + k0);
-    on_i[5] = _mm256_loadu_pd(b->tiz + k0);
-    on_j[3] = _mm256_loadu_pd(b->tjx + k0);
-    on_j[4] = _mm256_loadu_pd(b->tjy + k0);
-    on_j[5] = _mm256_loadu_pd(b->tjz + k0);
-  }
-  transpose4(on_i);
-  transpose4(on_i + 4);
-  transpose4(on_j);
-  transpose4(on_j + 4);
+/* -x (the sign bit flipped: -0.0 for 0.0, as fj -= f gives) */
+SD_V4 __m256d v4_flip(__m256d x) { return _mm256_xor_pd(x, _mm256_set1_pd(-0.0)); }
+/* rows[l]: component c of on[c], lane l (two vectors a row) */
+SD_V4 void v4_to_rows(__m256d on[8], row4 rows[4]) {
+  transpose4(on);
+  transpose4(on + 4);
   for (int l = 0; l < 4; l++) {
-    ri[l].lo = on_i[l];
-    ri[l].hi = on_i[4 + l];
-    rj[l].lo = on_j[l];
-    rj[l].hi = on_j[4 + l];
+    rows[l].lo = on[l];
+    rows[l].hi = on[4 + l];
   }
 }
 SD_V4 row4 v4_row_load(const double *p) {

@@ -4,7 +4,7 @@
  * (the names of the body and of its specialisation), FL_TARGET, FL_LANES,
  * FL_V, FL_ROW (a force row of SD_DEM_FORCE_DOUBLES doubles in registers),
  * FL(name) (the width's primitives of finish_lanes.h and kernel,
- * contact_rows, row_load, row_store, row_add, row_neg0) and FL_CMP. It
+ * flip, to_rows, row_load, row_store, row_add, row_neg0) and FL_CMP. It
  * undefines them at its end.
  *
  * block_flush for a block of pairs summed into F (sink->F, no rates): the
@@ -52,8 +52,25 @@ FL_FLUSH_BODY(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot
     max_ov = FL(blend)(live & FL_CMP(o, max_ov, _CMP_GT_OQ), max_ov, o);
     /* ri[l]: what contact k0 + l adds to its row i, rj[l] to its row j
      * (the block's lanes past n are read, not used) */
+    FL_V on_i[8], on_j[8]; /* component c of what the lanes add (fj -= f is fj += -f) */
+    for (int c = 0; c < 3; c++) {
+      const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
+      on_i[c] = FL(loadu)(f + k0);
+      on_j[c] = FL(flip)(on_i[c]);
+    }
+    for (int c = 3; c < 8; c++) /* -0.0 where nothing is added */
+      on_i[c] = on_j[c] = FL(set1)(-0.0);
+    if (rot) {
+      on_i[3] = FL(loadu)(b->tix + k0);
+      on_i[4] = FL(loadu)(b->tiy + k0);
+      on_i[5] = FL(loadu)(b->tiz + k0);
+      on_j[3] = FL(loadu)(b->tjx + k0);
+      on_j[4] = FL(loadu)(b->tjy + k0);
+      on_j[5] = FL(loadu)(b->tjz + k0);
+    }
     FL_ROW ri[W], rj[W];
-    FL(contact_rows)(b, k0, rot, ri, rj);
+    FL(to_rows)(on_i, ri);
+    FL(to_rows)(on_j, rj);
     for (int l = 0; l < cnt; l++) {
       const int k = k0 + l;
       size_t i = b->i[k], j = b->j[k];
