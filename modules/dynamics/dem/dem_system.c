@@ -850,18 +850,24 @@ typedef struct contact_block {
   double e[CB], veq2[CB], ov[CB];
 } contact_block;
 
-/* Adds (li w_i + lj w_j) x n, the spins' share of the contact point's
- * relative velocity, for row k of a block (inlined into the vector loop). */
-static inline __attribute__((always_inline)) void
-add_lever_velocity(double (*restrict wi)[CB], double (*restrict wj)[CB], int k, double li,
-                   double lj, double nx, double ny, double nz, double *vx, double *vy, double *vz) {
-  double wx = li * wi[0][k] + lj * wj[0][k];
-  double wy = li * wi[1][k] + lj * wj[1][k];
-  double wz = li * wi[2][k] + lj * wj[2][k];
-  *vx += wy * nz - wz * ny;
-  *vy += wz * nx - wx * nz;
-  *vz += wx * ny - wy * nx;
-}
+/* The contact law for a double per contact (contact_law.h). */
+#define CL_LAW contact_law_1
+#define CL_TARGET
+#define CL_T double
+#define CL_MASK int
+#define CL_ADD(x, y) ((x) + (y))
+#define CL_SUB(x, y) ((x) - (y))
+#define CL_MUL(x, y) ((x) * (y))
+#define CL_DIV(x, y) ((x) / (y))
+#define CL_SQRT(x) sqrt(x)
+#define CL_NEG(x) (-(x))
+#define CL_C(x) (x)
+#define CL_LT(x, y) ((x) < (y))
+#define CL_GT(x, y) ((x) > (y))
+#define CL_AND(p, q) ((p) && (q))
+#define CL_IF(flag, p) ((flag) && (p))
+#define CL_SEL(p, yes, no) ((p) ? (yes) : (no))
+#include "contact_law.h"
 
 /* clang does not vectorise this loop (gcc, the Release compiler, does): its
  * report that the simd request failed is a remark on speed, not on the code */
@@ -872,94 +878,54 @@ add_lever_velocity(double (*restrict wi)[CB], double (*restrict wj)[CB], int k, 
 static inline __attribute__((always_inline)) void
 contact_block_body(contact_block *restrict b, int clamp, int rot, int hist_on, double dt_hist) {
   const int n = b->n;
-#pragma omp simd
+  /* no omp simd: it would make the law's slot arrays per-lane arrays, which
+   * gcc 12 does not vectorise; after inlining they are plain values, and the
+   * loop vectorises on its own (restrict) */
   for (int k = 0; k < n; k++) {
-    double d = sqrt(b->d2[k]), inv = 1.0 / d;
-    double nx = b->dx[k] * inv, ny = b->dy[k] * inv, nz = b->dz[k] * inv;
-    double ri = b->ri[k], rj = b->rj[k];
-    double delta = ri + rj - d;
-    double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-    double vrx = b->v[0][k], vry = b->v[1][k], vrz = b->v[2][k];
-    if (rot)
-      add_lever_velocity(b->wi, b->wj, k, li, lj, nx, ny, nz, &vrx, &vry, &vrz);
-    double vn = vrx * nx + vry * ny + vrz * nz;
-    double sd = sqrt(delta), qd = sqrt(sd);
-    double fn = b->kn[k] * delta * sd + b->cn[k] * qd * vn;
-    double en = 0.4 * b->kn[k] * delta * delta * sd;
-    double ktt = b->kt[k] * sd, etat = b->ct[k] * qd;
-    fn = clamp && fn < 0.0 ? 0.0 : fn;
-    double fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
-    double energy = en;
+    double in[CL_IN_COUNT], out[CL_OUT_COUNT];
+    in[CL_IN_DX] = b->dx[k];
+    in[CL_IN_DY] = b->dy[k];
+    in[CL_IN_DZ] = b->dz[k];
+    in[CL_IN_D2] = b->d2[k];
+    in[CL_IN_RI] = b->ri[k];
+    in[CL_IN_RJ] = b->rj[k];
+    in[CL_IN_KN] = b->kn[k];
+    in[CL_IN_CN] = b->cn[k];
+    in[CL_IN_KT] = b->kt[k];
+    in[CL_IN_CT] = b->ct[k];
+    in[CL_IN_MU] = b->mu[k];
+    in[CL_IN_MS] = b->ms[k];
+    for (int c = 0; c < 3; c++) {
+      in[CL_IN_V + c] = b->v[c][k];
+      in[CL_IN_WI + c] = b->wi[c][k];
+      in[CL_IN_WJ + c] = b->wj[c][k];
+      in[CL_IN_U + c] = b->u[c][k];
+      in[CL_IN_UI + c] = b->ui[c][k];
+      in[CL_IN_UJ + c] = b->uj[c][k];
+    }
+    in[CL_IN_H] = b->hx[k];
+    in[CL_IN_H + 1] = b->hy[k];
+    in[CL_IN_H + 2] = b->hz[k];
+    contact_law_1(in, out, clamp, rot, hist_on, dt_hist);
     if (hist_on) {
-      double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-      double hx = b->hx[k], hy = b->hy[k], hz = b->hz[k];
-      double hn = hx * nx + hy * ny + hz * nz;
-      double h2 = hx * hx + hy * hy + hz * hz;
-      hx -= hn * nx;
-      hy -= hn * ny;
-      hz -= hn * nz;
-      double p2 = hx * hx + hy * hy + hz * hz;
-      /* the length correction is 1 + hn^2 / (2 p2): skip it below rounding */
-      int rescale = p2 > 0.0 && hn * hn > 1e-15 * p2;
-      double s = sqrt(h2 / (rescale ? p2 : 1.0));
-      s = rescale ? s : 1.0;
-      hx *= s;
-      hy *= s;
-      hz *= s;
-      double ux = b->u[0][k], uy = b->u[1][k], uz = b->u[2][k];
-      if (rot)
-        add_lever_velocity(b->ui, b->uj, k, li, lj, nx, ny, nz, &ux, &uy, &uz);
-      double slx = ux * dt_hist, sly = uy * dt_hist, slz = uz * dt_hist;
-      double sn = slx * nx + sly * ny + slz * nz;
-      hx += slx - sn * nx;
-      hy += sly - sn * ny;
-      hz += slz - sn * nz;
-      double ftx = -ktt * hx - etat * vtx, fty = -ktt * hy - etat * vty,
-             ftz = -ktt * hz - etat * vtz;
-      double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-      double cap = b->mu[k] * fn;
-      int slide = ft2 > cap * cap;
-      double ratio = cap / sqrt(slide ? ft2 : 1.0);
-      ratio = slide ? ratio : 1.0;
-      ftx *= ratio;
-      fty *= ratio;
-      ftz *= ratio;
-      /* sliding: Coulomb, and the spring is shortened to match (LAMMPS'
-       * history rescaling) */
-      int stiff = ktt > 0.0;
-      double ikt = 1.0 / (stiff ? ktt : 1.0);
-      double shx = stiff ? -(ftx + etat * vtx) * ikt : 0.0;
-      double shy = stiff ? -(fty + etat * vty) * ikt : 0.0;
-      double shz = stiff ? -(ftz + etat * vtz) * ikt : 0.0;
-      hx = slide ? shx : hx;
-      hy = slide ? shy : hy;
-      hz = slide ? shz : hz;
-      energy += 0.5 * ktt * (hx * hx + hy * hy + hz * hz);
-      b->hx[k] = hx;
-      b->hy[k] = hy;
-      b->hz[k] = hz;
-      fx += ftx;
-      fy += fty;
-      fz += ftz;
+      b->hx[k] = out[CL_OUT_H];
+      b->hy[k] = out[CL_OUT_H + 1];
+      b->hz[k] = out[CL_OUT_H + 2];
     }
-    b->fx[k] = fx;
-    b->fy[k] = fy;
-    b->fz[k] = fz;
+    b->fx[k] = out[CL_OUT_F];
+    b->fy[k] = out[CL_OUT_F + 1];
+    b->fz[k] = out[CL_OUT_F + 2];
     if (rot) {
-      /* the tangential part of f acts at the contact point */
-      double fnn = fx * nx + fy * ny + fz * nz;
-      double tx = fx - fnn * nx, ty = fy - fnn * ny, tz = fz - fnn * nz;
-      double qx = ny * tz - nz * ty, qy = nz * tx - nx * tz, qz = nx * ty - ny * tx;
-      b->tix[k] = li * qx;
-      b->tiy[k] = li * qy;
-      b->tiz[k] = li * qz;
-      b->tjx[k] = lj * qx;
-      b->tjy[k] = lj * qy;
-      b->tjz[k] = lj * qz;
+      b->tix[k] = out[CL_OUT_TI];
+      b->tiy[k] = out[CL_OUT_TI + 1];
+      b->tiz[k] = out[CL_OUT_TI + 2];
+      b->tjx[k] = out[CL_OUT_TJ];
+      b->tjy[k] = out[CL_OUT_TJ + 1];
+      b->tjz[k] = out[CL_OUT_TJ + 2];
     }
-    b->e[k] = energy;
-    b->veq2[k] = vn * vn + 2.0 * en / b->ms[k];
-    b->ov[k] = delta / (ri < rj ? ri : rj);
+    b->e[k] = out[CL_OUT_E];
+    b->veq2[k] = out[CL_OUT_VEQ2];
+    b->ov[k] = out[CL_OUT_OV];
   }
 }
 
@@ -2228,6 +2194,25 @@ SD_V8 __m512d v8_row_neg0(void) { return _mm512_set1_pd(-0.0); }
 #define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
 #include "flush_lanes.h"
 
+/* The contact law for eight lanes (contact_law.h): the pair loop's groups. */
+#define CL_LAW v8_law
+#define CL_TARGET __attribute__((target("avx512f,avx512dq")))
+#define CL_T __m512d
+#define CL_MASK unsigned
+#define CL_ADD v8_add
+#define CL_SUB v8_sub
+#define CL_MUL v8_mul
+#define CL_DIV v8_div
+#define CL_SQRT v8_sqrt
+#define CL_NEG v8_flip
+#define CL_C v8_set1
+#define CL_LT(x, y) ((unsigned)_mm512_cmp_pd_mask(x, y, _CMP_LT_OQ))
+#define CL_GT(x, y) ((unsigned)_mm512_cmp_pd_mask(x, y, _CMP_GT_OQ))
+#define CL_AND(p, q) ((p) & (q))
+#define CL_IF(flag, p) ((flag) ? (p) : 0u)
+#define CL_SEL(p, yes, no) v8_blend(p, no, yes)
+#include "contact_law.h"
+
 /* Stores lanes `keep` of v, in lane order, at p (eight doubles written). */
 __attribute__((target("avx512f,avx512dq"))) static inline void
 compress_store8(double *p, __mmask8 keep, __m512d v) {
@@ -2276,6 +2261,10 @@ SD_V8 void v8_compress_seq(size_t *p, unsigned keep, size_t first) {
 SD_V8 __m512d v8_maskload(unsigned bits, const double *p) {
   return _mm512_maskz_loadu_pd((__mmask8)bits, p);
 }
+/* lane l: base[idx[l]] */
+SD_V8 __m512d v8_gather(const double *base, const uint64_t *idx) {
+  return _mm512_i64gather_pd(_mm512_loadu_si512((const void *)idx), base, 8);
+}
 #undef SD_V8
 
 #define FL_LANES 8
@@ -2283,6 +2272,7 @@ SD_V8 __m512d v8_maskload(unsigned bits, const double *p) {
 #define FL_PAIRS hertz_pairs8
 #define FL_TARGET __attribute__((target("avx512f,avx512dq")))
 #define FL_V __m512d
+#define FL_ROW __m512d
 #define FL(name) v8_##name
 #define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
 #define FL_PAIRS_FLUSH block_flush8
@@ -2344,6 +2334,10 @@ SD_V4 void v4_compress_seq(size_t *p, unsigned keep, size_t first) {
 SD_V4 __m256d v4_maskload(unsigned bits, const double *p) {
   return _mm256_maskload_pd(p, _mm256_castpd_si256(lanes_of4(bits)));
 }
+/* lane l: base[idx[l]] */
+SD_V4 __m256d v4_gather(const double *base, const uint64_t *idx) {
+  return _mm256_i64gather_pd(base, _mm256_loadu_si256((const void *)idx), 8);
+}
 #undef SD_V4
 
 /* The scatter's primitives for four lanes (AVX2): a force row is two vectors. */
@@ -2393,11 +2387,31 @@ SD_V4 row4 v4_row_neg0(void) {
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
 #include "flush_lanes.h"
 
+/* The contact law for four lanes (contact_law.h): the pair loop's groups. */
+#define CL_LAW v4_law
+#define CL_TARGET __attribute__((target("avx2")))
+#define CL_T __m256d
+#define CL_MASK unsigned
+#define CL_ADD v4_add
+#define CL_SUB v4_sub
+#define CL_MUL v4_mul
+#define CL_DIV v4_div
+#define CL_SQRT v4_sqrt
+#define CL_NEG v4_flip
+#define CL_C v4_set1
+#define CL_LT(x, y) bits_of4(_mm256_cmp_pd(x, y, _CMP_LT_OQ))
+#define CL_GT(x, y) bits_of4(_mm256_cmp_pd(x, y, _CMP_GT_OQ))
+#define CL_AND(p, q) ((p) & (q))
+#define CL_IF(flag, p) ((flag) ? (p) : 0u)
+#define CL_SEL(p, yes, no) v4_blend(p, no, yes)
+#include "contact_law.h"
+
 #define FL_LANES 4
 #define FL_PAIRS_BODY hertz_pairs4_body
 #define FL_PAIRS hertz_pairs4
 #define FL_TARGET __attribute__((target("avx2")))
 #define FL_V __m256d
+#define FL_ROW row4
 #define FL(name) v4_##name
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
 #define FL_PAIRS_FLUSH block_flush4

@@ -5,7 +5,8 @@
  * FL_V, FL_ROW (a force row of SD_DEM_FORCE_DOUBLES doubles in registers),
  * FL(name) (the width's primitives of finish_lanes.h and kernel,
  * flip, to_rows, row_load, row_store, row_add, row_neg0) and FL_CMP. It
- * undefines them at its end.
+ * undefines them at its end. It also defines, as FL(name), what the pair
+ * loop shares with the scatter: group_rows, add_rows and note_maxima.
  *
  * block_flush for a block of pairs summed into F (sink->F, no rates): the
  * kernel, then each contact's force and torques added into its rows in
@@ -14,6 +15,64 @@
  * rows are added as vectors (the unused lanes add -0.0, which leaves every
  * value as it is), and a run of contacts on one row i is summed in a
  * register: the same additions in the same order. */
+/* ri[l], rj[l]: what contact l of a group adds into its row i and its row
+ * j, from the force on i f (on j: -f), the torques ti, tj (read with rot)
+ * and -0.0 where nothing is added (fj -= f is fj += -f, the sign bit
+ * flipped: -0.0 for 0.0, as the scalar code gives). */
+FL_TARGET static inline __attribute__((always_inline)) void
+FL(group_rows)(const FL_V f[3], const FL_V ti[3], const FL_V tj[3], int rot, FL_ROW ri[FL_LANES],
+               FL_ROW rj[FL_LANES]) {
+  FL_V on_i[8], on_j[8]; /* component c of what the lanes add */
+  for (int c = 0; c < 3; c++) {
+    on_i[c] = f[c];
+    on_j[c] = FL(flip)(f[c]);
+  }
+  for (int c = 3; c < 8; c++)
+    on_i[c] = on_j[c] = FL(set1)(-0.0);
+  if (rot)
+    for (int c = 0; c < 3; c++) {
+      on_i[3 + c] = ti[c];
+      on_j[3 + c] = tj[c];
+    }
+  FL(to_rows)(on_i, ri);
+  FL(to_rows)(on_j, rj);
+}
+
+/* Contacts [0, cnt) of a group (rows i[l], j[l]) added into both their rows
+ * in order, as add_pair does: a run of contacts on one row i is summed in
+ * *acc, the row *row (SIZE_MAX: none; the caller stores the last run). The
+ * same additions in the same order as one at a time in memory: j != i, so
+ * a row j is never the row in acc. */
+FL_TARGET static inline __attribute__((always_inline)) void
+FL(add_rows)(double *F, const FL_ROW ri[FL_LANES], const FL_ROW rj[FL_LANES], const size_t *i,
+             const size_t *j, int cnt, FL_ROW *acc, size_t *row) {
+  for (int l = 0; l < cnt; l++) {
+    if (i[l] != *row) {
+      if (*row != SIZE_MAX)
+        FL(row_store)(F + FK * *row, *acc);
+      *row = i[l];
+      *acc = FL(row_load)(F + FK * *row);
+    }
+    *acc = FL(row_add)(*acc, ri[l]);
+    double *fj = F + FK * j[l];
+    FL(row_store)(fj, FL(row_add)(FL(row_load)(fj), rj[l]));
+  }
+}
+
+/* The largest v_eq^2 and overlap of the lanes into st's. */
+FL_TARGET static inline __attribute__((always_inline)) void
+FL(note_maxima)(step_stats *st, FL_V v_eq2, FL_V max_ov) {
+  double lanes_v[FL_LANES], lanes_o[FL_LANES];
+  FL(storeu)(lanes_v, v_eq2);
+  FL(storeu)(lanes_o, max_ov);
+  for (int l = 0; l < FL_LANES; l++) {
+    if (lanes_v[l] > st->v_eq2)
+      st->v_eq2 = lanes_v[l];
+    if (lanes_o[l] > st->max_ov)
+      st->max_ov = lanes_o[l];
+  }
+}
+
 FL_TARGET static inline __attribute__((always_inline)) void
 FL_FLUSH_BODY(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot, int hist_on,
               double dt_hist, pair_sink *sink, step_stats *st, const int owned) {
@@ -52,67 +111,45 @@ FL_FLUSH_BODY(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot
     max_ov = FL(blend)(live & FL_CMP(o, max_ov, _CMP_GT_OQ), max_ov, o);
     /* ri[l]: what contact k0 + l adds to its row i, rj[l] to its row j
      * (the block's lanes past n are read, not used) */
-    FL_V on_i[8], on_j[8]; /* component c of what the lanes add (fj -= f is fj += -f) */
-    for (int c = 0; c < 3; c++) {
-      const double *f = c == 0 ? b->fx : c == 1 ? b->fy : b->fz;
-      on_i[c] = FL(loadu)(f + k0);
-      on_j[c] = FL(flip)(on_i[c]);
-    }
-    for (int c = 3; c < 8; c++) /* -0.0 where nothing is added */
-      on_i[c] = on_j[c] = FL(set1)(-0.0);
+    FL_V f[3] = {FL(loadu)(b->fx + k0), FL(loadu)(b->fy + k0), FL(loadu)(b->fz + k0)};
+    FL_V ti[3], tj[3];
     if (rot) {
-      on_i[3] = FL(loadu)(b->tix + k0);
-      on_i[4] = FL(loadu)(b->tiy + k0);
-      on_i[5] = FL(loadu)(b->tiz + k0);
-      on_j[3] = FL(loadu)(b->tjx + k0);
-      on_j[4] = FL(loadu)(b->tjy + k0);
-      on_j[5] = FL(loadu)(b->tjz + k0);
+      ti[0] = FL(loadu)(b->tix + k0);
+      ti[1] = FL(loadu)(b->tiy + k0);
+      ti[2] = FL(loadu)(b->tiz + k0);
+      tj[0] = FL(loadu)(b->tjx + k0);
+      tj[1] = FL(loadu)(b->tjy + k0);
+      tj[2] = FL(loadu)(b->tjz + k0);
     }
     FL_ROW ri[W], rj[W];
-    FL(to_rows)(on_i, ri);
-    FL(to_rows)(on_j, rj);
+    FL(group_rows)(f, ti, tj, rot, ri, rj);
+    if (!owned) {
+      FL(add_rows)(F, ri, rj, b->i + k0, b->j + k0, cnt, &acc, &row);
+      for (int l = 0; l < cnt; l++)
+        energy += b->e[k0 + l];
+      counted += cnt;
+      continue;
+    }
     for (int l = 0; l < cnt; l++) {
       const int k = k0 + l;
-      size_t i = b->i[k], j = b->j[k];
-      if (owned) { /* the rows of its side, each added in memory */
-        const unsigned side = b->side[k];
-        if (side & 1u) {
-          double *fi = F + FK * i;
-          FL(row_store)(fi, FL(row_add)(FL(row_load)(fi), ri[l]));
-          energy += b->e[k];
-          counted++;
-        }
-        if (side & 2u) {
-          double *fj = F + FK * j;
-          FL(row_store)(fj, FL(row_add)(FL(row_load)(fj), rj[l]));
-        }
-        continue;
+      /* the rows of its side, each added in memory */
+      const unsigned side = b->side[k];
+      if (side & 1u) {
+        double *fi = F + FK * b->i[k];
+        FL(row_store)(fi, FL(row_add)(FL(row_load)(fi), ri[l]));
+        energy += b->e[k];
+        counted++;
       }
-      if (i != row) {
-        if (row != SIZE_MAX)
-          FL(row_store)(F + FK * row, acc);
-        row = i;
-        acc = FL(row_load)(F + FK * row);
+      if (side & 2u) {
+        double *fj = F + FK * b->j[k];
+        FL(row_store)(fj, FL(row_add)(FL(row_load)(fj), rj[l]));
       }
-      acc = FL(row_add)(acc, ri[l]);
-      energy += b->e[k];
-      counted++;
-      double *fj = F + FK * j; /* j != i: never the row in acc */
-      FL(row_store)(fj, FL(row_add)(FL(row_load)(fj), rj[l]));
     }
   }
   if (row != SIZE_MAX)
     FL(row_store)(F + FK * row, acc);
   sink->energy = energy;
-  double lanes_v[W], lanes_o[W];
-  FL(storeu)(lanes_v, v_eq2);
-  FL(storeu)(lanes_o, max_ov);
-  for (int l = 0; l < W; l++) {
-    if (lanes_v[l] > st->v_eq2)
-      st->v_eq2 = lanes_v[l];
-    if (lanes_o[l] > st->max_ov)
-      st->max_ov = lanes_o[l];
-  }
+  FL(note_maxima)(st, v_eq2, max_ov);
   st->contacts += counted;
   b->n = 0;
 }

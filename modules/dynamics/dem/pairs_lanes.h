@@ -3,9 +3,10 @@
  * after it has defined FL_PAIRS_BODY and FL_PAIRS (the names of the body and
  * of its specialisations), FL_TARGET, FL_LANES, FL_V and FL(name), the
  * width's primitives of finish_lanes.h and rows, min_image, compress,
- * compress_u64, compress_seq, maskload, FL_CMP, and FL_PAIRS_FLUSH (the
- * width's kernel and scatter, flush_lanes.h). Masks are bits. It undefines
- * them at its end.
+ * compress_u64, compress_seq, maskload, gather, FL_CMP, FL_PAIRS_FLUSH (the
+ * width's kernel and scatter, flush_lanes.h), FL_ROW and what flush_lanes.h
+ * shares (group_rows, add_rows, note_maxima), and the width's contact law
+ * FL(law) (contact_law.h). Masks are bits. It undefines them at its end.
  *
  * hertz_pairs for pairs [q0, q1) of the list of one thread summed into F
  * (sink->F, no rates), or with `owned` for entries [q0, q1) of an owner list
@@ -38,6 +39,8 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
   memo_init(&memo);
   const double margin = 1.0 + 1e-9; /* note_approach's */
   const FL_V zero = FL(zero)();
+  /* the largest v_eq^2 and overlap of the groups taken directly */
+  FL_V v_eq2 = FL(set1)(st->v_eq2), max_ov = FL(set1)(st->max_ov);
   for (size_t e = q0; e < q1; e += W) {
     const int cnt = q1 - e < W ? (int)(q1 - e) : W;
     const unsigned live = cnt == W ? all : (1u << cnt) - 1u;
@@ -160,6 +163,70 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     }
     if (!touch)
       continue;
+    /* the constants: the memo's for all (a monodisperse bed), else pair by pair */
+    const unsigned same = FL_CMP(xi[3], FL(set1)(memo.ri), _CMP_EQ_OQ) &
+                          FL_CMP(xj[3], FL(set1)(memo.rj), _CMP_EQ_OQ) &
+                          FL_CMP(xi[5], FL(set1)((double)memo.mi), _CMP_EQ_OQ) &
+                          FL_CMP(xj[5], FL(set1)((double)memo.mj), _CMP_EQ_OQ);
+    if (touch == all && (same & all) == all && !shared && springs_run) {
+      /* in contact in every lane, of the memo's constants, both sides, the
+       * springs at one place: the contact law on the lanes as they are and
+       * its results added into the rows, after the block's contacts (the
+       * list's order) */
+      if (b->n)
+        FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
+      FL_V in[CL_IN_COUNT], out[CL_OUT_COUNT];
+      in[CL_IN_DX] = dx;
+      in[CL_IN_DY] = dy;
+      in[CL_IN_DZ] = dz;
+      in[CL_IN_D2] = d2;
+      in[CL_IN_RI] = xi[3];
+      in[CL_IN_RJ] = xj[3];
+      in[CL_IN_KN] = FL(set1)(memo.k.kn);
+      in[CL_IN_CN] = FL(set1)(memo.k.cn);
+      in[CL_IN_KT] = FL(set1)(memo.k.kt);
+      in[CL_IN_CT] = FL(set1)(memo.k.ct);
+      in[CL_IN_MU] = FL(set1)(memo.k.mu);
+      in[CL_IN_MS] = FL(set1)(memo.k.m_star);
+      in[CL_IN_V] = rvx;
+      in[CL_IN_V + 1] = rvy;
+      in[CL_IN_V + 2] = rvz;
+      for (int c = 0; c < 3; c++) /* read with rot */
+        in[CL_IN_WI + c] = vi[3 + c], in[CL_IN_WJ + c] = vj[3 + c];
+      if (hist_on) {
+        in[CL_IN_U] = FL(sub)(xi[7], xj[7]);
+        in[CL_IN_U + 1] = FL(sub)(vi[6], vj[6]);
+        in[CL_IN_U + 2] = FL(sub)(vi[7], vj[7]);
+        const double *w[3] = {a->wx, a->wy, a->wz};
+        for (int c = 0; c < 3; c++) {
+          in[CL_IN_UI + c] = rot ? FL(gather)(w[c], ii) : zero;
+          in[CL_IN_UJ + c] = rot ? FL(gather)(w[c], jj) : zero;
+        }
+        in[CL_IN_H] = FL(loadu)(a->hx + spring0);
+        in[CL_IN_H + 1] = FL(loadu)(a->hy + spring0);
+        in[CL_IN_H + 2] = FL(loadu)(a->hz + spring0);
+      }
+      FL(law)(in, out, m->clamp, rot, hist_on, FL(set1)(dt_hist));
+      if (hist_on) {
+        FL(storeu)(a->hx + spring0, out[CL_OUT_H]);
+        FL(storeu)(a->hy + spring0, out[CL_OUT_H + 1]);
+        FL(storeu)(a->hz + spring0, out[CL_OUT_H + 2]);
+      }
+      FL_ROW ri[W], rj[W], acc = FL(row_neg0)();
+      size_t row = SIZE_MAX;
+      FL(group_rows)(out + CL_OUT_F, out + CL_OUT_TI, out + CL_OUT_TJ, rot, ri, rj);
+      FL(add_rows)(sink->F, ri, rj, ii, jj, W, &acc, &row);
+      FL(row_store)(sink->F + FK * row, acc);
+      double e_lanes[W];
+      FL(storeu)(e_lanes, out[CL_OUT_E]);
+      for (int l = 0; l < W; l++)
+        sink->energy += e_lanes[l];
+      st->contacts += W;
+      const FL_V w = out[CL_OUT_VEQ2], o = out[CL_OUT_OV];
+      v_eq2 = FL(blend)(FL_CMP(w, v_eq2, _CMP_GT_OQ), v_eq2, w);
+      max_ov = FL(blend)(FL_CMP(o, max_ov, _CMP_GT_OQ), max_ov, o);
+      continue;
+    }
     if (b->n > CB - 8)
       FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
     const int k = b->n, added = __builtin_popcount(touch);
@@ -180,11 +247,6 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     FL(compress)(b->d2 + k, touch, d2);
     FL(compress)(b->ri + k, touch, xi[3]);
     FL(compress)(b->rj + k, touch, xj[3]);
-    /* the constants: the memo's for all (a monodisperse bed), else pair by pair */
-    const unsigned same = FL_CMP(xi[3], FL(set1)(memo.ri), _CMP_EQ_OQ) &
-                          FL_CMP(xj[3], FL(set1)(memo.rj), _CMP_EQ_OQ) &
-                          FL_CMP(xi[5], FL(set1)((double)memo.mi), _CMP_EQ_OQ) &
-                          FL_CMP(xj[5], FL(set1)((double)memo.mj), _CMP_EQ_OQ);
     if ((same & touch) == touch) {
       FL(storeu)(b->kn + k, FL(set1)(memo.k.kn));
       FL(storeu)(b->cn + k, FL(set1)(memo.k.cn));
@@ -241,6 +303,7 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     b->n = k + added;
   }
   FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
+  FL(note_maxima)(st, v_eq2, max_ov);
   if (owned && block_cost)
     tally_end(&tally, block_cost);
   return q1 - q0 - skipped; /* the pairs whose rows were read */
@@ -278,6 +341,7 @@ FL_TARGET static size_t FL_PAIRS(const sd_dem_model *m, sd_dem_arrays *a, const 
 #undef FL_PAIRS
 #undef FL_TARGET
 #undef FL_V
+#undef FL_ROW
 #undef FL
 #undef FL_CMP
 #undef FL_PAIRS_FLUSH
