@@ -2273,6 +2273,7 @@ SD_V8 __m512d v8_gather(const double *base, const uint64_t *idx) {
 #define FL_TARGET __attribute__((target("avx512f,avx512dq")))
 #define FL_V __m512d
 #define FL_ROW __m512d
+#define FL_DIRECT_MIN 5 /* pairs_lanes.h */
 #define FL(name) v8_##name
 #define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
 #define FL_PAIRS_FLUSH block_flush8
@@ -2412,6 +2413,7 @@ SD_V4 row4 v4_row_neg0(void) {
 #define FL_TARGET __attribute__((target("avx2")))
 #define FL_V __m256d
 #define FL_ROW row4
+#define FL_DIRECT_MIN 3
 #define FL(name) v4_##name
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
 #define FL_PAIRS_FLUSH block_flush4

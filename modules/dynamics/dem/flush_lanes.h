@@ -38,15 +38,16 @@ FL(group_rows)(const FL_V f[3], const FL_V ti[3], const FL_V tj[3], int rot, FL_
   FL(to_rows)(on_j, rj);
 }
 
-/* Contacts [0, cnt) of a group (rows i[l], j[l]) added into both their rows
- * in order, as add_pair does: a run of contacts on one row i is summed in
- * *acc, the row *row (SIZE_MAX: none; the caller stores the last run). The
- * same additions in the same order as one at a time in memory: j != i, so
- * a row j is never the row in acc. */
+/* The contacts in lanes `lanes` of a group (rows i[l], j[l]) added into
+ * both their rows in lane order, as add_pair does: a run of contacts on one
+ * row i is summed in *acc, the row *row (SIZE_MAX: none; the caller stores
+ * the last run). The same additions in the same order as one at a time in
+ * memory: j != i, so a row j is never the row in acc. */
 FL_TARGET static inline __attribute__((always_inline)) void
 FL(add_rows)(double *F, const FL_ROW ri[FL_LANES], const FL_ROW rj[FL_LANES], const size_t *i,
-             const size_t *j, int cnt, FL_ROW *acc, size_t *row) {
-  for (int l = 0; l < cnt; l++) {
+             const size_t *j, unsigned lanes, FL_ROW *acc, size_t *row) {
+  for (; lanes; lanes &= lanes - 1u) {
+    const int l = __builtin_ctz(lanes);
     if (i[l] != *row) {
       if (*row != SIZE_MAX)
         FL(row_store)(F + FK * *row, *acc);
@@ -124,7 +125,7 @@ FL_FLUSH_BODY(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot
     FL_ROW ri[W], rj[W];
     FL(group_rows)(f, ti, tj, rot, ri, rj);
     if (!owned) {
-      FL(add_rows)(F, ri, rj, b->i + k0, b->j + k0, cnt, &acc, &row);
+      FL(add_rows)(F, ri, rj, b->i + k0, b->j + k0, live, &acc, &row);
       for (int l = 0; l < cnt; l++)
         energy += b->e[k0 + l];
       counted += cnt;

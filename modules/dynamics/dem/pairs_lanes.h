@@ -5,8 +5,9 @@
  * width's primitives of finish_lanes.h and rows, min_image, compress,
  * compress_u64, compress_seq, maskload, gather, FL_CMP, FL_PAIRS_FLUSH (the
  * width's kernel and scatter, flush_lanes.h), FL_ROW and what flush_lanes.h
- * shares (group_rows, add_rows, note_maxima), and the width's contact law
- * FL(law) (contact_law.h). Masks are bits. It undefines them at its end.
+ * shares (group_rows, add_rows, note_maxima), the width's contact law
+ * FL(law) (contact_law.h) and FL_DIRECT_MIN. Masks are bits. It undefines
+ * them at its end.
  *
  * hertz_pairs for pairs [q0, q1) of the list of one thread summed into F
  * (sink->F, no rates), or with `owned` for entries [q0, q1) of an owner list
@@ -24,6 +25,14 @@
  * another radius or material are taken by memo_consts. Why: the scalar loop
  * was bound by its instruction count, as the finishing pass was (module
  * README, "Particle passes"). */
+/* A group with FL_DIRECT_MIN or more lanes in contact skips the block: the
+ * contact law runs on the lanes in registers (all of them; the others'
+ * results are dropped) and the results are added into the rows. Why: each
+ * contact through the block is stored compressed, loaded by the kernel,
+ * stored again and loaded by the scatter. Fewer lanes in contact and the
+ * law's lanes cost more than the block's round trip. On the thesis bed at
+ * 19.9 ms (dense_compare.sh), 5 of 8 was the best of 3 to 8: 3 % faster
+ * than 8 of 8 alone; with 4 lanes, 2 to 4 were within the noise. */
 FL_TARGET static inline __attribute__((always_inline)) size_t
 FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const uint64_t *list,
               size_t q0, size_t q1, double dt_hist, contact_block *b, pair_sink *sink,
@@ -168,11 +177,12 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
                           FL_CMP(xj[3], FL(set1)(memo.rj), _CMP_EQ_OQ) &
                           FL_CMP(xi[5], FL(set1)((double)memo.mi), _CMP_EQ_OQ) &
                           FL_CMP(xj[5], FL(set1)((double)memo.mj), _CMP_EQ_OQ);
-    if (touch == all && (same & all) == all && !shared && springs_run) {
-      /* in contact in every lane, of the memo's constants, both sides, the
-       * springs at one place: the contact law on the lanes as they are and
-       * its results added into the rows, after the block's contacts (the
-       * list's order) */
+    const int added = __builtin_popcount(touch);
+    if (added >= FL_DIRECT_MIN && (same & touch) == touch && !shared && springs_run) {
+      /* most lanes in contact, of the memo's constants, both sides, the
+       * springs at one place: the contact law on the lanes as they are (on
+       * all: the others' results are not used) and its results added into
+       * the rows, after the block's contacts (the list's order) */
       if (b->n)
         FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
       FL_V in[CL_IN_COUNT], out[CL_OUT_COUNT];
@@ -202,34 +212,34 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
           in[CL_IN_UI + c] = rot ? FL(gather)(w[c], ii) : zero;
           in[CL_IN_UJ + c] = rot ? FL(gather)(w[c], jj) : zero;
         }
-        in[CL_IN_H] = FL(loadu)(a->hx + spring0);
-        in[CL_IN_H + 1] = FL(loadu)(a->hy + spring0);
-        in[CL_IN_H + 2] = FL(loadu)(a->hz + spring0);
+        in[CL_IN_H] = FL(maskload)(touch, a->hx + spring0);
+        in[CL_IN_H + 1] = FL(maskload)(touch, a->hy + spring0);
+        in[CL_IN_H + 2] = FL(maskload)(touch, a->hz + spring0);
       }
       FL(law)(in, out, m->clamp, rot, hist_on, FL(set1)(dt_hist));
       if (hist_on) {
-        FL(storeu)(a->hx + spring0, out[CL_OUT_H]);
-        FL(storeu)(a->hy + spring0, out[CL_OUT_H + 1]);
-        FL(storeu)(a->hz + spring0, out[CL_OUT_H + 2]);
+        FL(maskstore)(a->hx + spring0, touch, out[CL_OUT_H]);
+        FL(maskstore)(a->hy + spring0, touch, out[CL_OUT_H + 1]);
+        FL(maskstore)(a->hz + spring0, touch, out[CL_OUT_H + 2]);
       }
       FL_ROW ri[W], rj[W], acc = FL(row_neg0)();
       size_t row = SIZE_MAX;
       FL(group_rows)(out + CL_OUT_F, out + CL_OUT_TI, out + CL_OUT_TJ, rot, ri, rj);
-      FL(add_rows)(sink->F, ri, rj, ii, jj, W, &acc, &row);
+      FL(add_rows)(sink->F, ri, rj, ii, jj, touch, &acc, &row);
       FL(row_store)(sink->F + FK * row, acc);
       double e_lanes[W];
       FL(storeu)(e_lanes, out[CL_OUT_E]);
-      for (int l = 0; l < W; l++)
-        sink->energy += e_lanes[l];
-      st->contacts += W;
+      for (unsigned left = touch; left; left &= left - 1u)
+        sink->energy += e_lanes[__builtin_ctz(left)];
+      st->contacts += added;
       const FL_V w = out[CL_OUT_VEQ2], o = out[CL_OUT_OV];
-      v_eq2 = FL(blend)(FL_CMP(w, v_eq2, _CMP_GT_OQ), v_eq2, w);
-      max_ov = FL(blend)(FL_CMP(o, max_ov, _CMP_GT_OQ), max_ov, o);
+      v_eq2 = FL(blend)(touch & FL_CMP(w, v_eq2, _CMP_GT_OQ), v_eq2, w);
+      max_ov = FL(blend)(touch & FL_CMP(o, max_ov, _CMP_GT_OQ), max_ov, o);
       continue;
     }
     if (b->n > CB - 8)
       FL_PAIRS_FLUSH(m, b, a, rot, hist_on, dt_hist, sink, st, owned);
-    const int k = b->n, added = __builtin_popcount(touch);
+    const int k = b->n;
     if (owned) {
       FL(compress_u64)(b->q + k, touch, qq);
       int t = k;
@@ -342,6 +352,7 @@ FL_TARGET static size_t FL_PAIRS(const sd_dem_model *m, sd_dem_arrays *a, const 
 #undef FL_TARGET
 #undef FL_V
 #undef FL_ROW
+#undef FL_DIRECT_MIN
 #undef FL
 #undef FL_CMP
 #undef FL_PAIRS_FLUSH
