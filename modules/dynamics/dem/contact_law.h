@@ -11,7 +11,12 @@
  *   CL_ADD, CL_SUB, CL_MUL, CL_DIV, CL_SQRT, CL_NEG (IEEE operations),
  *   CL_C(x)       the constant x as a CL_T,
  *   CL_LT, CL_GT  tests, CL_AND (both), CL_IF(flag, mask) (mask when the
- *                 int flag is set, else none), CL_SEL(mask, yes, no).
+ *                 int flag is set, else none), CL_SEL(mask, yes, no),
+ *   CL_ANY(mask)  whether a lane may be in the mask: the lanes skip the
+ *                 rescaling of the spring and the sliding (two square
+ *                 roots and three divisions) when none is in either (a
+ *                 vector's test; 1 for the double, whose loop has no
+ *                 branches: the compiler vectorises it).
  * Each value is computed by the same operations in the same order in every
  * form (C11 allows no contraction into fused multiply-adds), so every lane
  * of every form has the bits of the double: what keeps the results of a run
@@ -107,11 +112,13 @@ CL_LAW(const CL_T *restrict in, CL_T *restrict out, int clamp, int rot, int hist
     CL_T p2 = CL_ADD(CL_ADD(CL_MUL(hx, hx), CL_MUL(hy, hy)), CL_MUL(hz, hz));
     /* the length correction is 1 + hn^2 / (2 p2): skip it below rounding */
     CL_MASK rescale = CL_AND(CL_GT(p2, zero), CL_GT(CL_MUL(hn, hn), CL_MUL(CL_C(1e-15), p2)));
-    CL_T s = CL_SQRT(CL_DIV(h2, CL_SEL(rescale, p2, one)));
-    s = CL_SEL(rescale, s, one);
-    hx = CL_MUL(hx, s);
-    hy = CL_MUL(hy, s);
-    hz = CL_MUL(hz, s);
+    if (CL_ANY(rescale)) {
+      CL_T s = CL_SQRT(CL_DIV(h2, CL_SEL(rescale, p2, one)));
+      s = CL_SEL(rescale, s, one);
+      hx = CL_MUL(hx, s);
+      hy = CL_MUL(hy, s);
+      hz = CL_MUL(hz, s);
+    }
     CL_T u[3] = {in[CL_IN_U], in[CL_IN_U + 1], in[CL_IN_U + 2]};
     if (rot)
       CL_LEVER(u, in + CL_IN_UI, li, lj, nx, ny, nz);
@@ -127,21 +134,23 @@ CL_LAW(const CL_T *restrict in, CL_T *restrict out, int clamp, int rot, int hist
     CL_T ft2 = CL_ADD(CL_ADD(CL_MUL(ftx, ftx), CL_MUL(fty, fty)), CL_MUL(ftz, ftz));
     CL_T cap = CL_MUL(in[CL_IN_MU], fn);
     CL_MASK slide = CL_GT(ft2, CL_MUL(cap, cap));
-    CL_T ratio = CL_DIV(cap, CL_SQRT(CL_SEL(slide, ft2, one)));
-    ratio = CL_SEL(slide, ratio, one);
-    ftx = CL_MUL(ftx, ratio);
-    fty = CL_MUL(fty, ratio);
-    ftz = CL_MUL(ftz, ratio);
-    /* sliding: Coulomb, and the spring is shortened to match (LAMMPS'
-     * history rescaling) */
-    CL_MASK stiff = CL_GT(ktt, zero);
-    CL_T ikt = CL_DIV(one, CL_SEL(stiff, ktt, one));
-    CL_T shx = CL_SEL(stiff, CL_MUL(CL_NEG(CL_ADD(ftx, CL_MUL(etat, vtx))), ikt), zero);
-    CL_T shy = CL_SEL(stiff, CL_MUL(CL_NEG(CL_ADD(fty, CL_MUL(etat, vty))), ikt), zero);
-    CL_T shz = CL_SEL(stiff, CL_MUL(CL_NEG(CL_ADD(ftz, CL_MUL(etat, vtz))), ikt), zero);
-    hx = CL_SEL(slide, shx, hx);
-    hy = CL_SEL(slide, shy, hy);
-    hz = CL_SEL(slide, shz, hz);
+    if (CL_ANY(slide)) {
+      CL_T ratio = CL_DIV(cap, CL_SQRT(CL_SEL(slide, ft2, one)));
+      ratio = CL_SEL(slide, ratio, one);
+      ftx = CL_MUL(ftx, ratio);
+      fty = CL_MUL(fty, ratio);
+      ftz = CL_MUL(ftz, ratio);
+      /* sliding: Coulomb, and the spring is shortened to match (LAMMPS'
+       * history rescaling) */
+      CL_MASK stiff = CL_GT(ktt, zero);
+      CL_T ikt = CL_DIV(one, CL_SEL(stiff, ktt, one));
+      CL_T shx = CL_SEL(stiff, CL_MUL(CL_NEG(CL_ADD(ftx, CL_MUL(etat, vtx))), ikt), zero);
+      CL_T shy = CL_SEL(stiff, CL_MUL(CL_NEG(CL_ADD(fty, CL_MUL(etat, vty))), ikt), zero);
+      CL_T shz = CL_SEL(stiff, CL_MUL(CL_NEG(CL_ADD(ftz, CL_MUL(etat, vtz))), ikt), zero);
+      hx = CL_SEL(slide, shx, hx);
+      hy = CL_SEL(slide, shy, hy);
+      hz = CL_SEL(slide, shz, hz);
+    }
     CL_T spring = CL_ADD(CL_ADD(CL_MUL(hx, hx), CL_MUL(hy, hy)), CL_MUL(hz, hz));
     energy = CL_ADD(energy, CL_MUL(CL_MUL(CL_C(0.5), ktt), spring));
     out[CL_OUT_H] = hx;
@@ -191,3 +200,4 @@ CL_LAW(const CL_T *restrict in, CL_T *restrict out, int clamp, int rot, int hist
 #undef CL_AND
 #undef CL_IF
 #undef CL_SEL
+#undef CL_ANY

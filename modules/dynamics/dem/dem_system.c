@@ -867,6 +867,7 @@ typedef struct contact_block {
 #define CL_AND(p, q) ((p) && (q))
 #define CL_IF(flag, p) ((flag) && (p))
 #define CL_SEL(p, yes, no) ((p) ? (yes) : (no))
+#define CL_ANY(p) 1
 #include "contact_law.h"
 
 /* clang does not vectorise this loop (gcc, the Release compiler, does): its
@@ -1074,6 +1075,9 @@ typedef struct pair_sink {
   /* owner mode: each entry's rows (sd_dem_owned.entry_pairs), which the
    * eight-pair loop reads; the scalar loop takes them through the entry's q */
   const slsdem_pair *entry_pairs;
+  /* the eight- and four-pair loops: sum the energy (the step's energies;
+   * else it stays 0) */
+  int energies;
 } pair_sink;
 
 /* The new spring of pair q: in place when this thread alone reads it (side
@@ -2211,6 +2215,7 @@ SD_V8 __m512d v8_row_neg0(void) { return _mm512_set1_pd(-0.0); }
 #define CL_AND(p, q) ((p) & (q))
 #define CL_IF(flag, p) ((flag) ? (p) : 0u)
 #define CL_SEL(p, yes, no) v8_blend(p, no, yes)
+#define CL_ANY(p) ((p) != 0u)
 #include "contact_law.h"
 
 /* Stores lanes `keep` of v, in lane order, at p (eight doubles written). */
@@ -2405,6 +2410,7 @@ SD_V4 row4 v4_row_neg0(void) {
 #define CL_AND(p, q) ((p) & (q))
 #define CL_IF(flag, p) ((flag) ? (p) : 0u)
 #define CL_SEL(p, yes, no) v4_blend(p, no, yes)
+#define CL_ANY(p) ((p) != 0u)
 #include "contact_law.h"
 
 #define FL_LANES 4
@@ -2668,7 +2674,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       local.horizon = horizon;
       if (blocked) {
         contact_block b;
-        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
+        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
         /* each pair has its own slot: who computes it does not change the bits */
         for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
@@ -2712,7 +2718,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   } else if (blocked) {
     contact_block b;
     memset(&b, 0, sizeof b); /* hertz_pairs8, hertz_pairs4 */
-    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
+    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
 #ifdef SD_DEM_DISPATCH
     if (kernel == contact_block_avx512)
       (void)hertz_pairs8(m, a, P, NULL, 0, np, dt_hist, rot, &b, &sink, &st, NULL);
@@ -2785,7 +2791,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
                           0,
                           ghosts_fresh ? o->ghost : NULL,
                           o->entry_slot,
-                          o->entry_pairs};
+                          o->entry_pairs,
+                          energies};
         double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           step_cost[c] = 0.0;
@@ -2878,7 +2885,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   const pass_sums sum = all.sum;
   const size_t moving = all.moving, coasting = all.coasting;
   keep_prepared(s, &all, n, 0);
-  report_fill(rep, &sum, moving, coasting, breaks, pair_e + wall_e, &st);
+  report_fill(rep, &sum, moving, coasting, breaks, energies ? pair_e + wall_e : 0.0, &st);
   memcpy(s->closing_t, st.closing_t, sizeof s->closing_t);
   s->primed = 1;
   s->dt_prev = dt;
@@ -3064,7 +3071,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
    * rate accumulators; the fast ones listed for the sub-steps */
   const contact_block_fn block_fn = contact_block_select(m);
   contact_block b;
-  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
+  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
   hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, &mr);
   const double pair_e = sink.energy;
 
@@ -3119,7 +3126,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     }
     /* the fast pairs in blocks, as the step's pair loop, marking only */
     long long counted = fast.contacts; /* a contact counts once per step, at its start */
-    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
+    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
     (void)hertz_pairs(m, a, P, fq, 0, nq, h, rot, block_fn, &b, &fsink, &fast, NULL, &inner);
     fast.contacts = counted;
     for (size_t k = 0; k < n_fine; k++) {
@@ -3166,7 +3173,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
   keep_prepared(s, &all, n, 1);
   step_stats both = st;
   stats_merge(&both, &fast);
-  report_fill(rep, &sum, all.moving, all.coasting, breaks, pair_e + wall_e, &both);
+  report_fill(rep, &sum, all.moving, all.coasting, breaks, energies ? pair_e + wall_e : 0.0, &both);
   memcpy(s->closing_t, both.closing_t, sizeof s->closing_t);
   r->n_fine = n_fine;
   r->slow_contact_speed = sqrt(st.v_eq2);

@@ -126,8 +126,9 @@ FL_FLUSH_BODY(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot
     FL(group_rows)(f, ti, tj, rot, ri, rj);
     if (!owned) {
       FL(add_rows)(F, ri, rj, b->i + k0, b->j + k0, live, &acc, &row);
-      for (int l = 0; l < cnt; l++)
-        energy += b->e[k0 + l];
+      if (sink->energies)
+        for (int l = 0; l < cnt; l++)
+          energy += b->e[k0 + l];
       counted += cnt;
       continue;
     }
@@ -138,7 +139,7 @@ FL_FLUSH_BODY(const sd_dem_model *m, contact_block *b, sd_dem_arrays *a, int rot
       if (side & 1u) {
         double *fi = F + FK * b->i[k];
         FL(row_store)(fi, FL(row_add)(FL(row_load)(fi), ri[l]));
-        energy += b->e[k];
+        energy += sink->energies ? b->e[k] : 0.0;
         counted++;
       }
       if (side & 2u) {

@@ -227,10 +227,12 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
       FL(group_rows)(out + CL_OUT_F, out + CL_OUT_TI, out + CL_OUT_TJ, rot, ri, rj);
       FL(add_rows)(sink->F, ri, rj, ii, jj, touch, &acc, &row);
       FL(row_store)(sink->F + FK * row, acc);
-      double e_lanes[W];
-      FL(storeu)(e_lanes, out[CL_OUT_E]);
-      for (unsigned left = touch; left; left &= left - 1u)
-        sink->energy += e_lanes[__builtin_ctz(left)];
+      if (sink->energies) {
+        double e_lanes[W];
+        FL(storeu)(e_lanes, out[CL_OUT_E]);
+        for (unsigned left = touch; left; left &= left - 1u)
+          sink->energy += e_lanes[__builtin_ctz(left)];
+      }
       st->contacts += added;
       const FL_V w = out[CL_OUT_VEQ2], o = out[CL_OUT_OV];
       v_eq2 = FL(blend)(touch & FL_CMP(w, v_eq2, _CMP_GT_OQ), v_eq2, w);
