@@ -833,6 +833,16 @@ enum { OWNER_SHIFT = SD_DEM_OWNER_SHIFT };
  * sees, but the partners j are spread over the bed. */
 enum { PREFETCH_AHEAD = 16 };
 
+/* The fewest lanes in contact for which a group of the eight-pair (four-pair)
+ * loop takes the contact law in registers instead of the block
+ * (pairs_lanes.h); a build may set others (-DSD_DEM_DIRECT8=N) to measure. */
+#ifndef SD_DEM_DIRECT8
+#define SD_DEM_DIRECT8 5
+#endif
+#ifndef SD_DEM_DIRECT4
+#define SD_DEM_DIRECT4 3
+#endif
+
 typedef struct contact_block {
   int n;
   size_t q[CB], i[CB], j[CB];
@@ -2278,7 +2288,7 @@ SD_V8 __m512d v8_gather(const double *base, const uint64_t *idx) {
 #define FL_TARGET __attribute__((target("avx512f,avx512dq")))
 #define FL_V __m512d
 #define FL_ROW __m512d
-#define FL_DIRECT_MIN 5 /* pairs_lanes.h */
+#define FL_DIRECT_MIN SD_DEM_DIRECT8
 #define FL(name) v8_##name
 #define FL_CMP(x, y, pred) ((unsigned)_mm512_cmp_pd_mask(x, y, pred))
 #define FL_PAIRS_FLUSH block_flush8
@@ -2419,7 +2429,7 @@ SD_V4 row4 v4_row_neg0(void) {
 #define FL_TARGET __attribute__((target("avx2")))
 #define FL_V __m256d
 #define FL_ROW row4
-#define FL_DIRECT_MIN 3
+#define FL_DIRECT_MIN SD_DEM_DIRECT4
 #define FL(name) v4_##name
 #define FL_CMP(x, y, pred) bits_of4(_mm256_cmp_pd(x, y, pred))
 #define FL_PAIRS_FLUSH block_flush4
