@@ -1085,8 +1085,8 @@ typedef struct pair_sink {
   /* owner mode: each entry's rows (sd_dem_owned.entry_pairs), which the
    * eight-pair loop reads; the scalar loop takes them through the entry's q */
   const slsdem_pair *entry_pairs;
-  /* the eight- and four-pair loops: sum the energy (the step's energies;
-   * else it stays 0) */
+  /* the eight- and four-pair loops and their scatter: sum the energy (the
+   * step's energies; else it stays 0) */
   int energies;
 } pair_sink;
 

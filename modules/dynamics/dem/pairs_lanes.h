@@ -24,17 +24,17 @@
  * are minima and maxima, the same in any order. The constants of a pair of
  * another radius or material are taken by memo_consts. Why: the scalar loop
  * was bound by its instruction count, as the finishing pass was (module
- * README, "Particle passes"). */
-/* A group with FL_DIRECT_MIN or more lanes in contact skips the block: the
+ * README, "Particle passes").
+ *
+ * A group with FL_DIRECT_MIN or more lanes in contact skips the block: the
  * contact law runs on the lanes in registers (all of them; the others'
  * results are dropped) and the results are added into the rows. Why: each
  * contact through the block is stored compressed, loaded by the kernel,
- * stored again and loaded by the scatter. Fewer lanes in contact and the
- * law's lanes cost more than the block's round trip. On the thesis bed at
- * 19.9 ms (dense_compare.sh), 4 and 5 of 8 were the best of 3, 4, 5, 6
- * and 8: 3 % faster than 8 of 8 alone; with 4 lanes, 2 to 4 were within
- * the noise
- * (SD_DEM_DIRECT8, SD_DEM_DIRECT4 in dem_system.c). */
+ * stored again and loaded by the scatter. With fewer lanes in contact the
+ * law's idle lanes cost more than the block's round trip. On the thesis
+ * bed at 19.9 ms (dense_compare.sh), 4 and 5 of 8 were the best of 3, 4,
+ * 5, 6 and 8, 3 % faster than 8 of 8 alone; with 4 lanes, 2 to 4 were
+ * within the noise (SD_DEM_DIRECT8, SD_DEM_DIRECT4 in dem_system.c). */
 FL_TARGET static inline __attribute__((always_inline)) size_t
 FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const uint64_t *list,
               size_t q0, size_t q1, double dt_hist, contact_block *b, pair_sink *sink,
