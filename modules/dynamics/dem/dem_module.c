@@ -68,6 +68,11 @@ typedef struct dem_module {
   double coast_moved;    /* m: bound on any grain's travel since the marking */
   double coasting_steps; /* sum over steps of the rows moved in free flight */
   double coast_breaks;
+  /* sd_dem_arrays.marks_version: changes when the coasting marks or the
+   * frozen flags may have changed (a marking, rows this module changed, a
+   * step back in time, a restore) */
+  uint64_t marks_version;
+  double marks_t; /* s: the time of the last step */
   /* step census (diagnostic, step_census.h): every census_interval steps, 0: off;
    * sums since the start or restart of the run (not checkpointed) */
   int64_t census_interval;
@@ -641,6 +646,9 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
    * rows are as the last sub-step left them unless this module changed them
    * (removals, freezing) or the blade moved */
   a.continues = step->substep > 0 && !m->rows_changed && !m->model.blade;
+  if (m->rows_changed || step->t < m->marks_t || m->marks_version == 0)
+    m->marks_version++;
+  m->marks_t = step->t;
   m->rows_changed = 0;
   a.no_balance = step->substep != step->nsub - 1; /* the settle test reads it on the last */
   if (SLSDEM_HOST_HAS(host, neighbour_builds)) {
@@ -666,10 +674,12 @@ static int dem_motion(void *self, const slsdem_host *host, const slsdem_step *st
       m->coast_moved = 0.0;
       m->coast_builds = builds;
       m->coast_time = step->t;
+      m->marks_version++;
       a.continues = 0; /* rows that coasted have no packed row */
     }
     a.coast = m->coast_rows;
   }
+  a.marks_version = m->marks_version;
   sd_dem_report rep;
   int rc;
   if (m->substeps > 1) {
@@ -863,6 +873,7 @@ static int dem_load(void *self, const slsdem_host *host) {
   m->particle_steps = s.particle_steps;
   m->last = s.last;
   m->last_dt = s.last_dt;
+  m->marks_version++; /* the frozen flags are the checkpoint's */
   if (!(m->freeze_depth > 0.0)) {
     /* a checkpoint of a run with freezing on holds its flags: with freezing
      * off nothing is frozen, and neither the output nor the metric may say

@@ -111,6 +111,7 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(s->rate_mark);
   free(s->fast_pairs);
   free(s->fine_rows);
+  free(s->skip_bits);
   memset(s, 0, sizeof *s);
 }
 
@@ -1088,6 +1089,9 @@ typedef struct pair_sink {
   /* the eight- and four-pair loops and their scatter: sum the energy (the
    * step's energies; else it stays 0) */
   int energies;
+  /* one thread's list: which pairs to skip (sd_dem_scratch.skip_bits), read
+   * by the eight- and four-pair loops; NULL: from the rows' marks */
+  const uint8_t *skip_bits;
 } pair_sink;
 
 /* The new spring of pair q: in place when this thread alone reads it (side
@@ -2280,6 +2284,35 @@ SD_V8 __m512d v8_maskload(unsigned bits, const double *p) {
 SD_V8 __m512d v8_gather(const double *base, const uint64_t *idx) {
   return _mm512_i64gather_pd(_mm512_loadu_si512((const void *)idx), base, 8);
 }
+/* the rows of the lanes of live from pairs p[0..8): ii[l], jj[l] (0 past
+ * live) and their packed rows pi[l], pj[l] (zero_row in the lanes of skip
+ * and past live), as the per-lane loop sets them */
+SD_V8 void v8_pair_rows(const slsdem_pair *p, unsigned live, unsigned skip, const double *P,
+                        const double **pi, const double **pj, uint64_t *ii, uint64_t *jj) {
+  _Static_assert(sizeof(slsdem_pair) == 16 && PK * sizeof(double) == 128, "row layout");
+  __m512i lo, hi;
+  if (live == 0xffu) {
+    lo = _mm512_loadu_si512((const void *)p);
+    hi = _mm512_loadu_si512((const void *)(p + 4));
+  } else { /* both indices of each live pair */
+    unsigned both = 0;
+    for (int l = 0; l < 8; l++)
+      both |= (live >> l & 1u) * 3u << 2 * l;
+    lo = _mm512_maskz_loadu_epi64((__mmask8)both, (const void *)p);
+    hi = _mm512_maskz_loadu_epi64((__mmask8)(both >> 8), (const void *)(p + 4));
+  }
+  const __m512i i = _mm512_permutex2var_epi64(lo, _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), hi);
+  const __m512i j = _mm512_permutex2var_epi64(lo, _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1), hi);
+  _mm512_storeu_si512((void *)ii, i);
+  _mm512_storeu_si512((void *)jj, j);
+  const __m512i base = _mm512_set1_epi64((long long)(uintptr_t)P);
+  const __m512i none = _mm512_set1_epi64((long long)(uintptr_t)zero_row);
+  const __mmask8 off = (__mmask8)(skip | ~live);
+  _mm512_storeu_si512((void *)pi, _mm512_mask_blend_epi64(
+                                      off, _mm512_add_epi64(base, _mm512_slli_epi64(i, 7)), none));
+  _mm512_storeu_si512((void *)pj, _mm512_mask_blend_epi64(
+                                      off, _mm512_add_epi64(base, _mm512_slli_epi64(j, 7)), none));
+}
 #undef SD_V8
 
 #define FL_LANES 8
@@ -2353,6 +2386,37 @@ SD_V4 __m256d v4_maskload(unsigned bits, const double *p) {
 /* lane l: base[idx[l]] */
 SD_V4 __m256d v4_gather(const double *base, const uint64_t *idx) {
   return _mm256_i64gather_pd(base, _mm256_loadu_si256((const void *)idx), 8);
+}
+/* as v8_pair_rows, for pairs p[0..4) */
+SD_V4 void v4_pair_rows(const slsdem_pair *p, unsigned live, unsigned skip, const double *P,
+                        const double **pi, const double **pj, uint64_t *ii, uint64_t *jj) {
+  _Static_assert(sizeof(slsdem_pair) == 16 && PK * sizeof(double) == 128, "row layout");
+  const __m256i lane = _mm256_set_epi64x(8, 4, 2, 1);
+  const __m256i in_live =
+      _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(live), lane), lane);
+  __m256i lo, hi;
+  if (live == 0xfu) {
+    lo = _mm256_loadu_si256((const void *)p);
+    hi = _mm256_loadu_si256((const void *)(p + 2));
+  } else { /* pair l's two indices where lane l is live */
+    const __m256i m_lo = _mm256_permute4x64_epi64(in_live, 0x50); /* lanes 0 0 1 1 */
+    const __m256i m_hi = _mm256_permute4x64_epi64(in_live, 0xfa); /* lanes 2 2 3 3 */
+    lo = _mm256_maskload_epi64((const long long *)p, m_lo);
+    hi = _mm256_maskload_epi64((const long long *)(p + 2), m_hi);
+  }
+  /* i0 i2 i1 i3 and j0 j2 j1 j3, in lane order */
+  const __m256i i = _mm256_permute4x64_epi64(_mm256_unpacklo_epi64(lo, hi), 0xd8);
+  const __m256i j = _mm256_permute4x64_epi64(_mm256_unpackhi_epi64(lo, hi), 0xd8);
+  _mm256_storeu_si256((void *)ii, i);
+  _mm256_storeu_si256((void *)jj, j);
+  const __m256i base = _mm256_set1_epi64x((long long)(uintptr_t)P);
+  const __m256i none = _mm256_set1_epi64x((long long)(uintptr_t)zero_row);
+  const __m256i on = _mm256_andnot_si256(
+      _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(skip), lane), lane), in_live);
+  _mm256_storeu_si256(
+      (void *)pi, _mm256_blendv_epi8(none, _mm256_add_epi64(base, _mm256_slli_epi64(i, 7)), on));
+  _mm256_storeu_si256(
+      (void *)pj, _mm256_blendv_epi8(none, _mm256_add_epi64(base, _mm256_slli_epi64(j, 7)), on));
 }
 #undef SD_V4
 
@@ -2541,6 +2605,8 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
 /* The rows the finishing pass prepared for the next step, and what it found
  * of their walls (rates: by a multi-rate step, with their class accumulators). */
 static void keep_prepared(sd_dem_scratch *s, const chunk_sums *all, size_t n, int rates) {
+  if (all->pre_breaks) /* coasting marks cleared: the skip bits are stale */
+    s->skip_pairs_version = 0;
   s->prepared = 1;
   s->prepared_rates = rates;
   s->prepared_n = n;
@@ -2568,6 +2634,50 @@ static void report_fill(sd_dem_report *rep, const pass_sums *sum, size_t moving,
   rep->approach_speed = st->approach_v;
   rep->approach_time = st->approach_t;
   rep->contacts = st->contacts;
+}
+
+/* Which pairs of one thread's list a step skips (pair_sink.skip_bits): the
+ * bits of the last call when the list and the marks are the same, else made
+ * anew, with the test of hertz_pairs. NULL when either version is unknown,
+ * or when this step took a coasting row out of free flight (breaks: its
+ * marks changed since they were versioned). Why: in a bed that rings down,
+ * the four flags per pair and their tests held a tenth of the pair loop,
+ * for marks that change only at rebuilds and freezes. */
+static const uint8_t *pair_skip_bits(sd_dem_scratch *s, const sd_dem_arrays *a, size_t breaks) {
+  const size_t n = a->n, np = a->n_pairs;
+  if (breaks || a->pairs_version == 0 || a->marks_version == 0) {
+    s->skip_pairs_version = 0;
+    return NULL;
+  }
+  if (s->skip_pairs_version == a->pairs_version && s->skip_marks_version == a->marks_version &&
+      s->skip_n == n && s->skip_np == np)
+    return s->skip_bits;
+  const size_t bytes = np / 8 + 2; /* a loop reads two bytes from q / 8 */
+  if (s->cap_skip < bytes) {
+    uint8_t *b = realloc(s->skip_bits, bytes);
+    if (!b) {
+      s->skip_pairs_version = 0;
+      return NULL; /* the marks are read pair by pair */
+    }
+    s->skip_bits = b;
+    s->cap_skip = bytes;
+  }
+  uint8_t *bits = s->skip_bits;
+  memset(bits, 0, bytes);
+  const uint8_t *coast = a->coast;
+  const int32_t *frozen = a->frozen;
+  for (size_t q = 0; q < np; q++) {
+    size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
+    unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
+    if (frozen)
+      sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
+    bits[q >> 3] |= (uint8_t)(sk << (q & 7u));
+  }
+  s->skip_pairs_version = a->pairs_version;
+  s->skip_marks_version = a->marks_version;
+  s->skip_n = n;
+  s->skip_np = np;
+  return bits;
 }
 
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
@@ -2633,6 +2743,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       wall_e += prepare_row(m, a, i, half_prev, rot, P, F, &st, &breaks, &memo);
   }
   s->prepared = 0;
+  if (breaks) /* coasting marks cleared: the skip bits are stale */
+    s->skip_pairs_version = 0;
 
   /* the threads' shares: contiguous ranges of row chunks and of pair chunks
    * with equal work, as the last step measured it */
@@ -2684,7 +2796,7 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
       local.horizon = horizon;
       if (blocked) {
         contact_block b;
-        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
+        pair_sink sink = {NULL, pf, pe, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies, NULL};
         /* each pair has its own slot: who computes it does not change the bits */
         for (size_t t = thread_id(); t < (size_t)nthreads; t += team_size())
           for (size_t c = pair_bounds[t]; c < pair_bounds[t + 1]; c++) {
@@ -2728,8 +2840,10 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
   } else if (blocked) {
     contact_block b;
     memset(&b, 0, sizeof b); /* hertz_pairs8, hertz_pairs4 */
-    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
+    pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies, NULL};
 #ifdef SD_DEM_DISPATCH
+    if ((kernel == contact_block_avx512 || kernel == contact_block_avx2) && (a->coast || a->frozen))
+      sink.skip_bits = pair_skip_bits(s, a, breaks);
     if (kernel == contact_block_avx512)
       (void)hertz_pairs8(m, a, P, NULL, 0, np, dt_hist, rot, &b, &sink, &st, NULL);
     else if (kernel == contact_block_avx2)
@@ -2802,7 +2916,8 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
                           ghosts_fresh ? o->ghost : NULL,
                           o->entry_slot,
                           o->entry_pairs,
-                          energies};
+                          energies,
+                          NULL};
         double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
           step_cost[c] = 0.0;
@@ -3076,12 +3191,14 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     }
   }
   s->prepared = 0;
+  if (breaks) /* coasting marks cleared: the skip bits are stale */
+    s->skip_pairs_version = 0;
 
   /* 2. every listed pair at x_n, into the total force and, by class, into the
    * rate accumulators; the fast ones listed for the sub-steps */
   const contact_block_fn block_fn = contact_block_select(m);
   contact_block b;
-  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
+  pair_sink sink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies, NULL};
   hertz_pairs(m, a, P, NULL, 0, np, dt_hist, rot, block_fn, &b, &sink, &st, NULL, &mr);
   const double pair_e = sink.energy;
 
@@ -3136,7 +3253,7 @@ int sd_dem_step_rates(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s
     }
     /* the fast pairs in blocks, as the step's pair loop, marking only */
     long long counted = fast.contacts; /* a contact counts once per step, at its start */
-    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies};
+    pair_sink fsink = {F, NULL, NULL, 0.0, NULL, NULL, 0, NULL, NULL, NULL, energies, NULL};
     (void)hertz_pairs(m, a, P, fq, 0, nq, h, rot, block_fn, &b, &fsink, &fast, NULL, &inner);
     fast.contacts = counted;
     for (size_t k = 0; k < n_fine; k++) {

@@ -102,6 +102,12 @@ typedef struct sd_dem_arrays {
    * With it, threaded Hertz steps give each thread the pairs of its own rows
    * once per list (sd_dem_owned) instead of per-pair slots. */
   uint64_t pairs_version;
+  /* a number that changes whenever the caller sets coast or frozen anew
+   * (sd_dem_mark_coasting, sd_dem_update_frozen, a restore; 0: unknown).
+   * With it and pairs_version, a one-thread Hertz step reads which pairs to
+   * skip from bits it makes once per list and marks, instead of four flags
+   * per pair. */
+  uint64_t marks_version;
 } sd_dem_arrays;
 
 /* Threaded Hertz steps without slots: thread t owns the rows of the owner
@@ -238,6 +244,12 @@ typedef struct sd_dem_scratch {
   uint64_t *fast_pairs;
   size_t *fine_rows;
   size_t cap_rate_rows, cap_fast_pairs, cap_acc_prev, cap_acc_now;
+  /* bit q % 8 of byte q / 8: pair q skipped (a row coasting, or both frozen),
+   * made for the list skip_pairs_version and the marks skip_marks_version of
+   * skip_n rows and skip_np pairs (skip_pairs_version 0: none) */
+  uint8_t *skip_bits;
+  size_t cap_skip, skip_n, skip_np;
+  uint64_t skip_pairs_version, skip_marks_version;
 } sd_dem_scratch;
 
 typedef struct sd_dem_report {

@@ -59,47 +59,63 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     uint64_t ii[W], jj[W], qq[W];
     unsigned char sides[W];
     unsigned skip = 0;
-    unsigned shared = 0;            /* lanes of a pair shared with another thread */
-    for (int l = cnt; l < W; l++) { /* past the range: lanes that read a zero row */
-      pi[l] = pj[l] = zero_row;
-      ii[l] = jj[l] = qq[l] = 0;
-      sides[l] = 3u;
-    }
-    for (int l = 0; l < cnt; l++) {
-      const size_t el = e + (size_t)l;
-      const size_t q = owned ? (size_t)(list[el] >> 2) : el;
-      const unsigned side = owned ? (unsigned)(list[el] & 3u) : 3u;
-      /* an owner list's rows in entry order: no load through q */
-      const slsdem_pair *rows = owned ? sink->entry_pairs : a->pairs;
-      size_t i = (size_t)rows[el].i, j = (size_t)rows[el].j;
-      if (el + PREFETCH_AHEAD < q1) { /* both lines of the row */
-        const double *pa = P + PK * (size_t)rows[el + PREFETCH_AHEAD].j;
+    unsigned shared = 0; /* lanes of a pair shared with another thread */
+    if (!owned && (sink->skip_bits || (!coast && !frozen))) {
+      /* one thread's list with the skips as bits (or none): the rows of
+       * the lanes in vectors, the prefetches as the loop below makes them */
+      if (sink->skip_bits) {
+        const uint8_t *sb = sink->skip_bits + (e >> 3);
+        skip = ((unsigned)sb[0] | (unsigned)sb[1] << 8) >> (e & 7u) & live;
+      }
+      FL(pair_rows)(a->pairs + e, live, skip, P, pi, pj, ii, jj);
+      const size_t ahead = e + PREFETCH_AHEAD;
+      for (size_t el = ahead; el < ahead + (size_t)cnt && el < q1; el++) {
+        const double *pa = P + PK * (size_t)a->pairs[el].j;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
       }
-      /* coasting: apart and not closing; both frozen: skipped, rows not read
-       * (selects, not branches: the test is a coin toss in a freezing bed) */
-      unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
-      if (frozen)
-        sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
-      skip |= sk << l;
-      pi[l] = sk ? zero_row : P + PK * i;
-      pj[l] = sk ? zero_row : P + PK * j;
-      ii[l] = i;
-      jj[l] = j;
-      if (!owned)
-        continue;
-      qq[l] = q;
-      sides[l] = (unsigned char)side;
-      shared |= (side != 3u) << l;
-      if (block_cost)
-        tally_add(&tally, block_cost, i, j, side, (int)sk);
-      if (sink->ghost && side != 3u && !sk) { /* the partner's copy */
-        const double *g = sink->ghost + SD_DEM_GHOST_DOUBLES * sink->entry_slot[el];
-        if (side == 1u)
-          pj[l] = g;
-        else
-          pi[l] = g;
+    } else {
+      for (int l = cnt; l < W; l++) { /* past the range: lanes that read a zero row */
+        pi[l] = pj[l] = zero_row;
+        ii[l] = jj[l] = qq[l] = 0;
+        sides[l] = 3u;
+      }
+      for (int l = 0; l < cnt; l++) {
+        const size_t el = e + (size_t)l;
+        const size_t q = owned ? (size_t)(list[el] >> 2) : el;
+        const unsigned side = owned ? (unsigned)(list[el] & 3u) : 3u;
+        /* an owner list's rows in entry order: no load through q */
+        const slsdem_pair *rows = owned ? sink->entry_pairs : a->pairs;
+        size_t i = (size_t)rows[el].i, j = (size_t)rows[el].j;
+        if (el + PREFETCH_AHEAD < q1) { /* both lines of the row */
+          const double *pa = P + PK * (size_t)rows[el + PREFETCH_AHEAD].j;
+          __builtin_prefetch(pa);
+          __builtin_prefetch(pa + 8);
+        }
+        /* coasting: apart and not closing; both frozen: skipped, rows not read
+         * (selects, not branches: the test is a coin toss in a freezing bed) */
+        unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
+        if (frozen)
+          sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
+        skip |= sk << l;
+        pi[l] = sk ? zero_row : P + PK * i;
+        pj[l] = sk ? zero_row : P + PK * j;
+        ii[l] = i;
+        jj[l] = j;
+        if (!owned)
+          continue;
+        qq[l] = q;
+        sides[l] = (unsigned char)side;
+        shared |= (side != 3u) << l;
+        if (block_cost)
+          tally_add(&tally, block_cost, i, j, side, (int)sk);
+        if (sink->ghost && side != 3u && !sk) { /* the partner's copy */
+          const double *g = sink->ghost + SD_DEM_GHOST_DOUBLES * sink->entry_slot[el];
+          if (side == 1u)
+            pj[l] = g;
+          else
+            pi[l] = g;
+        }
       }
     }
     /* lanes whose partner is a ghost: the shared ones read, when there are ghosts */

@@ -164,6 +164,8 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
   world_arrays(w, &a);
   a.continues = w->continuous && !w->rows_changed;
   a.pairs_version = w->no_pairs_version ? 0 : (uint64_t)w->nb.builds;
+  if (w->rows_changed || w->marks_version == 0)
+    w->marks_version++;
   if (w->coast) {
     if (w->coast_cap < a.n) {
       w->coast_rows = realloc(w->coast_rows, a.n + 1);
@@ -174,10 +176,12 @@ int world_step(dem_world *w, double dt, int energies, sd_dem_report *rep) {
       sd_dem_mark_coasting(&w->model, &a, w->nb.skin, w->coast_reach, w->coast_rows);
       w->coast_builds = w->nb.builds;
       w->coast_moved = 0.0;
+      w->marks_version++;
       a.continues = 0; /* rows that coasted have no packed row */
     }
     a.coast = w->coast_rows;
   }
+  a.marks_version = w->no_marks_version ? 0 : w->marks_version;
   if (w->rates >= 2) {
     if (w->rate_cap < a.n) {
       int32_t *c = realloc(w->rate_classes, a.n * sizeof *c);

@@ -23,6 +23,11 @@ typedef struct dem_world {
   int continuous;
   int no_pairs_version; /* 1: the kernel is not told when the pair list changes (slot path) */
   int rows_changed;     /* the last step removed particles */
+  /* sd_dem_arrays.marks_version: made anew at a marking and after rows
+   * changed (set rows_changed after writing frozen flags); no_marks_version
+   * 1: the kernel is not told (reads the marks pair by pair) */
+  uint64_t marks_version;
+  int no_marks_version;
   /* 1: each step tells the neighbour list how far its rows moved at most
    * (sd_neighbour_moved), as dynamics.dem tells the clock; only when nothing
    * outside world_step moves the particles */

@@ -10,7 +10,8 @@
  * loop goes eight listed pairs at a time (hertz_pairs8) and the finishing
  * pass eight rows at a time (finish8_avx512): the bed is also run with
  * mixed radii (the pair constants lane by lane), and a granular gas over a
- * floor has grains in free flight and frozen grains. Compared: every
+ * floor has grains in free flight and frozen grains (the pairs to skip
+ * read as bits made once per list and marks, and pair by pair). Compared: every
  * step's report (energies, extremes, counts, what the step proposal reads),
  * then the state and the tangential springs. And the same on two threads
  * that own their rows (the eight-pair loop over each thread's list, with
@@ -163,7 +164,7 @@ static trace run(int simd, int tangential, int clamp, int mixed, long long *cont
  * depth) and the energies taken at every step. Every step's report, the
  * state after 600 steps and the frozen count; the row-steps in free flight
  * and the frozen count also apart. */
-static trace run_landing(int simd, long long *coasting, size_t *frozen) {
+static trace run_landing(int simd, int marks_versioned, long long *coasting, size_t *frozen) {
   const double r = 25e-6;
   const int nx = 12, nz = 10;
   double lo[3], hi[3];
@@ -176,6 +177,7 @@ static trace run_landing(int simd, long long *coasting, size_t *frozen) {
   w.model.simd = simd;
   w.continuous = 1;
   w.coast = 1;
+  w.no_marks_version = !marks_versioned;
   cloud_fill(&w, nx, nz, r, CLOUD_GAS);
   sd_dem_arrays arr;
   world_arrays(&w, &arr);
@@ -286,23 +288,27 @@ static int compare_owned(void) {
 static int compare_landing(void) {
   size_t f0;
   long long c0;
-  trace base = run_landing(SD_DEM_SIMD_BASELINE, &c0, &f0);
+  trace base = run_landing(SD_DEM_SIMD_BASELINE, 1, &c0, &f0);
   CHECK(c0 > 0 && f0 > 0); /* the scene has both kinds of rows */
   int compared = 0;
   for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
     if (simd == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(simd))
       continue;
-    size_t f;
-    long long c;
-    trace t = run_landing(simd, &c, &f);
-    CHECK(c == c0 && f == f0);
-    size_t differ = trace_differ(&base, &t);
-    printf("gas on a floor: %s against baseline: %zu of %zu values differ (%lld row-steps in free "
-           "flight, %zu frozen)\n",
-           simd_names[simd], differ, base.n, c, f);
-    CHECK(differ == 0);
-    compared++;
-    free(t.v);
+    /* the skips read from bits made once per list and marks, and from the
+     * marks pair by pair */
+    for (int versioned = 1; versioned >= 0; versioned--) {
+      size_t f;
+      long long c;
+      trace t = run_landing(simd, versioned, &c, &f);
+      CHECK(c == c0 && f == f0);
+      size_t differ = trace_differ(&base, &t);
+      printf("gas on a floor: %s, skips %s, against baseline: %zu of %zu values differ (%lld "
+             "row-steps in free flight, %zu frozen)\n",
+             simd_names[simd], versioned ? "as bits" : "pair by pair", differ, base.n, c, f);
+      CHECK(differ == 0);
+      compared++;
+      free(t.v);
+    }
   }
   free(base.v);
   return compared;
