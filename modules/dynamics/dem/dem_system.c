@@ -1875,8 +1875,10 @@ enum { FPCLASS_NONFINITE = 0x99 };
 typedef struct lanes8 {
   double ke[8], ke_spin[8], v2[8], drift2[8], gpe[8], fratio[8];
   unsigned bad, flying, first, still, touch;
+  unsigned walled; /* rows whose walls the lanes took (finish_lanes.h) */
   unsigned note[3][2];
   double overlap[3][2][8], speed[3][8];
+  double wall_e[3][2][8]; /* the walled rows': elastic energy of each wall contact */
 } lanes8;
 
 /* The lanes' sums, row by row (sums_add; a frozen row adds only its
@@ -1932,6 +1934,32 @@ static inline void lanes_finish(const sd_dem_model *m, sd_dem_arrays *a, size_t 
       out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, pre, memo);
       continue;
     }
+    if (L->walled >> k & 1u) { /* row_prepare's notes of the walls the lanes took */
+      const double ri = memo->r, mi = memo->m;
+      double wall_e = 0.0;
+      for (int ax = 0; ax < 3; ax++) {
+        if (!m->wall[ax])
+          continue;
+        for (int side = 0; side < 2; side++) {
+          double delta = L->overlap[ax][side][k];
+          double towards = side == 0 ? -L->speed[ax][k] : L->speed[ax][k];
+          if (!(delta > 0.0)) {
+            note_wall_approach(pre, delta, towards);
+            continue;
+          }
+          if (delta > pre->max_ov * ri)
+            pre->max_ov = delta / ri;
+          double en = L->wall_e[ax][side][k];
+          wall_e += en;
+          pre->contacts++;
+          double v2 = towards * towards + 2.0 * en / mi;
+          if (v2 > pre->v_eq2)
+            pre->v_eq2 = v2;
+        }
+      }
+      out->pre_wall_e += wall_e;
+      continue;
+    }
     for (int ax = 0; ax < 3; ax++)
       for (int side = 0; side < 2; side++)
         if (m->wall[ax] && (L->note[ax][side] >> k & 1u))
@@ -1949,6 +1977,7 @@ SD_V8 __m512d v8_sub(__m512d x, __m512d y) { return _mm512_sub_pd(x, y); }
 SD_V8 __m512d v8_mul(__m512d x, __m512d y) { return _mm512_mul_pd(x, y); }
 SD_V8 __m512d v8_div(__m512d x, __m512d y) { return _mm512_div_pd(x, y); }
 SD_V8 __m512d v8_sqrt(__m512d x) { return _mm512_sqrt_pd(x); }
+SD_V8 __m512d v8_flip(__m512d x) { return _mm512_xor_pd(x, _mm512_set1_pd(-0.0)); }
 SD_V8 __m512d v8_loadu(const double *p) { return _mm512_loadu_pd(p); }
 SD_V8 void v8_storeu(double *p, __m512d x) { _mm512_storeu_pd(p, x); }
 /* y in the lanes of bits, x in the others */
@@ -1988,11 +2017,11 @@ SD_V8 void v8_forces(const double *F, size_t i0, __m512d fr[6]) {
     fr[c] = t[c];
 }
 /* the packed rows (t0: first line, t1: second, in lanes) and the force rows
- * (tf: force, zero torque) of the rows not in free flight */
+ * (tf: force and torque) of the rows not in free flight */
 SD_V8 void v8_store_rows(double *P, double *F, size_t i0, unsigned flying, __m512d t0[8],
-                         __m512d t1[8], const __m512d tf3[3]) {
+                         __m512d t1[8], const __m512d tf6[6]) {
   const __m512d z = _mm512_setzero_pd();
-  __m512d tf[8] = {tf3[0], tf3[1], tf3[2], z, z, z, z, z};
+  __m512d tf[8] = {tf6[0], tf6[1], tf6[2], tf6[3], tf6[4], tf6[5], z, z};
   transpose8(t0);
   transpose8(t1);
   transpose8(tf);
@@ -2070,6 +2099,7 @@ SD_V4 __m256d v4_sub(__m256d x, __m256d y) { return _mm256_sub_pd(x, y); }
 SD_V4 __m256d v4_mul(__m256d x, __m256d y) { return _mm256_mul_pd(x, y); }
 SD_V4 __m256d v4_div(__m256d x, __m256d y) { return _mm256_div_pd(x, y); }
 SD_V4 __m256d v4_sqrt(__m256d x) { return _mm256_sqrt_pd(x); }
+SD_V4 __m256d v4_flip(__m256d x) { return _mm256_xor_pd(x, _mm256_set1_pd(-0.0)); }
 SD_V4 __m256d v4_loadu(const double *p) { return _mm256_loadu_pd(p); }
 SD_V4 void v4_storeu(double *p, __m256d x) { _mm256_storeu_pd(p, x); }
 /* y in the lanes of bits, x in the others */
@@ -2114,14 +2144,15 @@ SD_V4 void v4_forces(const double *F, size_t i0, __m256d fr[6]) {
 /* the packed rows (t0: first line, t1: second, in lanes) and the force rows
  * (tf: force, zero torque) of the rows not in free flight */
 SD_V4 void v4_store_rows(double *P, double *F, size_t i0, unsigned flying, __m256d t0[8],
-                         __m256d t1[8], const __m256d tf3[3]) {
+                         __m256d t1[8], const __m256d tf6[6]) {
   const __m256d z = _mm256_setzero_pd();
-  __m256d tf[4] = {tf3[0], tf3[1], tf3[2], z};
+  __m256d tf[8] = {tf6[0], tf6[1], tf6[2], tf6[3], tf6[4], tf6[5], z, z};
   transpose4(t0);
   transpose4(t0 + 4);
   transpose4(t1);
   transpose4(t1 + 4);
   transpose4(tf);
+  transpose4(tf + 4);
   const __m256i two = _mm256_set_epi64x(0, 0, -1, -1); /* torque y, z of the force row */
   for (int k = 0; k < 4; k++) {
     if (flying >> k & 1u)
@@ -2132,7 +2163,7 @@ SD_V4 void v4_store_rows(double *P, double *F, size_t i0, unsigned flying, __m25
     _mm256_store_pd(pk + PK_VP, t1[k]);
     _mm256_store_pd(pk + PK_VP + 4, t1[4 + k]);
     _mm256_store_pd(fk, tf[k]);
-    _mm256_maskstore_pd(fk + 4, two, z);
+    _mm256_maskstore_pd(fk + 4, two, tf[4 + k]);
   }
 }
 #undef SD_V4
@@ -2189,7 +2220,6 @@ SD_V8 void v8_kernel(contact_block *b, int clamp, int rot, int hist_on, double d
   contact_block_avx512(b, clamp, rot, hist_on, dt_hist);
 }
 /* -x (the sign bit flipped: -0.0 for 0.0, as fj -= f gives) */
-SD_V8 __m512d v8_flip(__m512d x) { return _mm512_xor_pd(x, _mm512_set1_pd(-0.0)); }
 /* rows[l]: component c of on[c], lane l */
 SD_V8 void v8_to_rows(__m512d on[8], __m512d rows[8]) {
   transpose8(on);
@@ -2429,7 +2459,6 @@ SD_V4 void v4_kernel(contact_block *b, int clamp, int rot, int hist_on, double d
   contact_block_avx2(b, clamp, rot, hist_on, dt_hist);
 }
 /* -x (the sign bit flipped: -0.0 for 0.0, as fj -= f gives) */
-SD_V4 __m256d v4_flip(__m256d x) { return _mm256_xor_pd(x, _mm256_set1_pd(-0.0)); }
 /* rows[l]: component c of on[c], lane l (two vectors a row) */
 SD_V4 void v4_to_rows(__m256d on[8], row4 rows[4]) {
   transpose4(on);

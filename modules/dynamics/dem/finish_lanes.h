@@ -14,8 +14,11 @@
  * same operations in the same order as kick_drift and particle_prepare on
  * each row (no contraction), in vectors, so the same bits. The sums are
  * added row by row in order. A row that leaves a periodic side is wrapped
- * by the scalar expression; a row that touches a wall is prepared by the
- * scalar code (particle_prepare). Why: the scalar pass took about 480
+ * by the scalar expression; the Hertz walls of a row on them are taken in
+ * lanes with row_prepare's operations, its notes of them in lane order by
+ * lanes_finish; a row in free flight that met a wall (or any row of the
+ * linear law on one) is prepared by the scalar code (particle_prepare).
+ * Why: the scalar pass took about 480
  * instructions per row-step in a landing bed, and it was bound by their
  * count (module README, "Particle passes"). */
 FL_TARGET static inline __attribute__((always_inline)) void
@@ -123,9 +126,9 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
     vp[c] = FL(add)(v[c], FL(mul)(FL(mul)(hh, fr[c]), im));
     vp[3 + c] = rot ? FL(add)(w[c], FL(mul)(FL(mul)(hh, fr[3 + c]), ii)) : zero;
   }
-  /* walls: a row that touches one is prepared by the scalar code; the
-   * others' approach is noted where it can count (a superset of the rows
-   * note_wall_approach keeps: approach_v only grows) */
+  /* walls: the rows that touch one are taken below; the others' approach
+   * is noted where it can count (a superset of the rows note_wall_approach
+   * keeps: approach_v only grows) */
   unsigned touch = 0;
   for (int ax = 0; ax < 3; ax++) {
     L.note[ax][0] = L.note[ax][1] = 0;
@@ -157,12 +160,93 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
                 frozen_lanes ? FL(blend)(still, zero, FL(set1)(1.0)) : zero,
                 v[0]};
   FL_V t1[8] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], v[1], v[2]};
-  FL_V tf[3] = {FL(mul)(mi, FL(set1)(m->gravity[0])), FL(mul)(mi, FL(set1)(m->gravity[1])),
-                FL(mul)(mi, FL(set1)(m->gravity[2]))};
+  /* the force rows: gravity, and the walls of a row on them (Hertz) as
+   * row_prepare computes them, in lanes; a row in free flight that met a
+   * wall is prepared by the scalar code (lanes_finish) */
+  FL_V tf[6] = {FL(mul)(mi, FL(set1)(m->gravity[0])),
+                FL(mul)(mi, FL(set1)(m->gravity[1])),
+                FL(mul)(mi, FL(set1)(m->gravity[2])),
+                zero,
+                zero,
+                zero};
+  unsigned walled = 0;
+  if (touch && m->law == SD_DEM_HERTZ) {
+    walled = touch & ~flying;
+    touch &= flying;
+  }
+  if (walled) {
+    const sd_dem_coef *c = &m->wall_coef[a->mat[i0]];
+    contact_consts k;
+    contact_consts_set(m, c, in->r, in->m, &k);
+    const int friction = m->tangential && c->mu > 0.0;
+    for (int ax = 0; ax < 3; ax++) {
+      if (!m->wall[ax])
+        continue;
+      for (int side = 0; side < 2; side++) {
+        const FL_V delta = FL(loadu)(L.overlap[ax][side]);
+        const unsigned on = walled & FL_CMP(delta, zero, _CMP_GT_OQ);
+        FL(storeu)(L.wall_e[ax][side], zero);
+        if (!on)
+          continue;
+        FL_V nv[3] = {zero, zero, zero}; /* from the particle towards the wall */
+        nv[ax] = FL(set1)(side == 0 ? -1.0 : 1.0);
+        FL_V vr[3] = {vp[0], vp[1], vp[2]};
+        const FL_V li = FL(sub)(r, delta);
+        if (m->rotation) { /* cross(li w, n) */
+          const FL_V w[3] = {FL(mul)(li, vp[3]), FL(mul)(li, vp[4]), FL(mul)(li, vp[5])};
+          vr[0] = FL(add)(vr[0], FL(sub)(FL(mul)(w[1], nv[2]), FL(mul)(w[2], nv[1])));
+          vr[1] = FL(add)(vr[1], FL(sub)(FL(mul)(w[2], nv[0]), FL(mul)(w[0], nv[2])));
+          vr[2] = FL(add)(vr[2], FL(sub)(FL(mul)(w[0], nv[1]), FL(mul)(w[1], nv[0])));
+        }
+        /* contact_force without history */
+        const FL_V vn =
+            FL(add)(FL(add)(FL(mul)(vr[0], nv[0]), FL(mul)(vr[1], nv[1])), FL(mul)(vr[2], nv[2]));
+        const FL_V sd = FL(sqrt)(delta), qd = FL(sqrt)(sd);
+        FL_V fn = FL(add)(FL(mul)(FL(mul)(FL(set1)(k.kn), delta), sd),
+                          FL(mul)(FL(mul)(FL(set1)(k.cn), qd), vn));
+        const FL_V en = FL(mul)(FL(mul)(FL(mul)(FL(set1)(0.4 * k.kn), delta), delta), sd);
+        if (m->clamp)
+          fn = FL(blend)(FL_CMP(fn, zero, _CMP_LT_OQ), fn, zero);
+        FL_V fw[3];
+        for (int q = 0; q < 3; q++)
+          fw[q] = FL(mul)(FL(flip)(fn), nv[q]);
+        if (friction) {
+          FL_V vt[3];
+          for (int q = 0; q < 3; q++)
+            vt[q] = FL(sub)(vr[q], FL(mul)(vn, nv[q]));
+          const FL_V vtm = FL(sqrt)(FL(add)(FL(add)(FL(mul)(vt[0], vt[0]), FL(mul)(vt[1], vt[1])),
+                                            FL(mul)(vt[2], vt[2])));
+          const unsigned slide = on & FL_CMP(vtm, zero, _CMP_GT_OQ);
+          if (slide) {
+            const FL_V kt = FL(mul)(FL(set1)(8.0 * c->g_star), FL(sqrt)(FL(mul)(r, delta)));
+            const FL_V etat = FL(mul)(FL(set1)(fmax(c->alpha, 0.5)), FL(sqrt)(FL(mul)(mi, kt)));
+            /* fmin(viscous, mu fn): the second where it is smaller or the first is NaN */
+            const FL_V visc = FL(mul)(etat, vtm), cap = FL(mul)(FL(set1)(c->mu), fn);
+            const FL_V ftm = FL(blend)(
+                FL_CMP(cap, visc, _CMP_LT_OQ) | FL_CMP(visc, visc, _CMP_UNORD_Q), visc, cap);
+            FL_V ft[3];
+            for (int q = 0; q < 3; q++)
+              ft[q] = FL(div)(FL(mul)(FL(flip)(ftm), vt[q]), vtm);
+            const FL_V tq[3] = {FL(sub)(FL(mul)(nv[1], ft[2]), FL(mul)(nv[2], ft[1])),
+                                FL(sub)(FL(mul)(nv[2], ft[0]), FL(mul)(nv[0], ft[2])),
+                                FL(sub)(FL(mul)(nv[0], ft[1]), FL(mul)(nv[1], ft[0]))};
+            for (int q = 0; q < 3; q++) {
+              fw[q] = FL(blend)(slide, fw[q], FL(add)(fw[q], ft[q]));
+              tf[3 + q] = FL(blend)(slide, tf[3 + q], FL(add)(tf[3 + q], FL(mul)(li, tq[q])));
+            }
+          }
+        }
+        for (int q = 0; q < 3; q++)
+          tf[q] = FL(blend)(on, tf[q], FL(add)(tf[q], fw[q]));
+        FL(storeu)(L.wall_e[ax][side], en);
+      }
+    }
+  }
   FL(store_rows)(P, F, i0, flying, t0, t1, tf);
   L.flying = flying;
   L.first = first;
   L.touch = touch;
+  L.walled = walled;
   lanes_finish(m, a, i0, FL_LANES, &L, h, rot, P, F, memo, out);
 }
 
