@@ -1913,16 +1913,31 @@ static inline void lanes_wrap(const sd_dem_model *m, double *pos[3], unsigned wr
       }
 }
 
+/* Set bits of a lane mask (no call: the scalar build has no popcnt). */
+static inline size_t lanes_count(unsigned x) {
+  size_t c = 0;
+  for (; x; x &= x - 1u)
+    c++;
+  return c;
+}
+
 /* The lanes' counts and marks; a row on a wall is prepared anew by the
- * scalar code (its walls noted there), the others' walls are noted. */
+ * scalar code (its walls noted there), or noted as row_prepare notes the
+ * walls the lanes took; the others' walls are noted. Only the lanes with
+ * something to do are visited, in lane order. */
 static inline void lanes_finish(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, int nl,
                                 const lanes8 *L, double h, int rot, double *P, double *F,
                                 row_inertia *memo, chunk_sums *out) {
   uint8_t *coast = a->coast ? a->coast + i0 : NULL;
   step_stats *pre = &out->pre;
-  out->coasting += (size_t)__builtin_popcount(L->flying);
-  out->moving += (size_t)nl - (size_t)__builtin_popcount(L->still);
-  for (int k = 0; k < nl; k++) {
+  out->coasting += lanes_count(L->flying);
+  out->moving += (size_t)nl - lanes_count(L->still);
+  unsigned todo = L->first | L->touch | L->walled;
+  for (int ax = 0; ax < 3; ax++)
+    todo |= L->note[ax][0] | L->note[ax][1];
+  todo &= (1u << nl) - 1u;
+  for (; todo; todo &= todo - 1u) {
+    const int k = __builtin_ctz(todo);
     size_t i = i0 + (size_t)k;
     if (L->first >> k & 1u)
       coast[k] = 2;
