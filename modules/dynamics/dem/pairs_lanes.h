@@ -70,9 +70,15 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
       FL(pair_rows)(a->pairs + e, live, skip, P, pi, pj, ii, jj);
       const size_t ahead = e + PREFETCH_AHEAD;
       for (size_t el = ahead; el < ahead + (size_t)cnt && el < q1; el++) {
-        const double *pa = P + PK * (size_t)a->pairs[el].j;
+        const size_t jn = (size_t)a->pairs[el].j;
+        const double *pa = P + PK * jn;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
+        if (rot && hist_on) {
+          __builtin_prefetch(a->wx + jn);
+          __builtin_prefetch(a->wy + jn);
+          __builtin_prefetch(a->wz + jn);
+        }
       }
     } else {
       for (int l = cnt; l < W; l++) { /* past the range: lanes that read a zero row */
