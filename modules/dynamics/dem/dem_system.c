@@ -2353,10 +2353,18 @@ SD_V8 void v8_pair_rows(const slsdem_pair *p, unsigned live, unsigned skip, cons
   const __m512i base = _mm512_set1_epi64((long long)(uintptr_t)P);
   const __m512i none = _mm512_set1_epi64((long long)(uintptr_t)zero_row);
   const __mmask8 off = (__mmask8)(skip | ~live);
-  _mm512_storeu_si512((void *)pi, _mm512_mask_blend_epi64(
-                                      off, _mm512_add_epi64(base, _mm512_slli_epi64(i, 7)), none));
-  _mm512_storeu_si512((void *)pj, _mm512_mask_blend_epi64(
-                                      off, _mm512_add_epi64(base, _mm512_slli_epi64(j, 7)), none));
+  /* the pointers as two 256-bit halves each: with one 512-bit store per
+   * side the ringing bed took 1.05 times as long (presumably v8_rows's
+   * loads of one pointer wait for a 512-bit store to commit instead of
+   * being forwarded from it) */
+  const __m512i vi =
+      _mm512_mask_blend_epi64(off, _mm512_add_epi64(base, _mm512_slli_epi64(i, 7)), none);
+  const __m512i vj =
+      _mm512_mask_blend_epi64(off, _mm512_add_epi64(base, _mm512_slli_epi64(j, 7)), none);
+  _mm256_storeu_si256((void *)pi, _mm512_castsi512_si256(vi));
+  _mm256_storeu_si256((void *)(pi + 4), _mm512_extracti64x4_epi64(vi, 1));
+  _mm256_storeu_si256((void *)pj, _mm512_castsi512_si256(vj));
+  _mm256_storeu_si256((void *)(pj + 4), _mm512_extracti64x4_epi64(vj, 1));
 }
 #undef SD_V8
 
