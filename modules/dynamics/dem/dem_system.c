@@ -539,6 +539,31 @@ static inline void note_wall_approach(step_stats *st, double delta, double towar
   }
 }
 
+/* What a step notes of a grain's contact with a wall: its overlap delta
+ * (radius ri) and the speed towards the wall with the energy en stored
+ * (mass mi) for the step proposal (row_prepare, and lanes_finish for the
+ * walls the lanes took). */
+static inline void note_wall_contact(step_stats *st, double delta, double ri, double towards,
+                                     double en, double mi) {
+  if (delta > st->max_ov * ri)
+    st->max_ov = delta / ri;
+  st->contacts++;
+  double v2 = towards * towards + 2.0 * en / mi;
+  if (v2 > st->v_eq2)
+    st->v_eq2 = v2;
+}
+
+/* Whether one thread's pair loop skips the pair of rows i and j: one of
+ * them coasting (apart and not closing), or both frozen (pair_skip_bits
+ * and the loops that read the marks pair by pair). */
+static inline unsigned pair_skipped(const uint8_t *coast, const int32_t *frozen, size_t i,
+                                    size_t j) {
+  unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
+  if (frozen)
+    sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
+  return sk;
+}
+
 /* Distance from the centre at pos to the wall on side 0 (lo) or 1 (hi) of
  * axis ax; the closing speed on it is -v[ax] (side 0) or v[ax] (side 1). */
 static inline double wall_gap(const sd_dem_model *m, const double pos[3], int ax, int side) {
@@ -656,8 +681,6 @@ static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, 
         note_wall_approach(st, delta, towards);
         continue;
       }
-      if (delta > st->max_ov * ri)
-        st->max_ov = delta / ri;
       double nv[3] = {0.0, 0.0, 0.0};
       nv[ax] = side == 0 ? -1.0 : 1.0; /* from the particle towards the wall */
       double vr[3] = {v[0], v[1], v[2]};
@@ -676,10 +699,7 @@ static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, 
       /* wall friction without history: the spring term is omitted and the
        * viscous tangential force is capped by Coulomb */
       wall_e += contact_force(m, &k, delta, nv, vr, NULL, NULL, fw, &fn, &en);
-      st->contacts++;
-      double v2 = towards * towards + 2.0 * en / mi;
-      if (v2 > st->v_eq2)
-        st->v_eq2 = v2;
+      note_wall_contact(st, delta, ri, towards, en, mi);
       if (m->tangential && c->mu > 0.0) {
         double vn = vr[0] * nv[0] + vr[1] * nv[1] + vr[2] * nv[2];
         double vt[3] = {vr[0] - vn * nv[0], vr[1] - vn * nv[1], vr[2] - vn * nv[2]};
@@ -1962,14 +1982,9 @@ static inline void lanes_finish(const sd_dem_model *m, sd_dem_arrays *a, size_t 
             note_wall_approach(pre, delta, towards);
             continue;
           }
-          if (delta > pre->max_ov * ri)
-            pre->max_ov = delta / ri;
           double en = L->wall_e[ax][side][k];
           wall_e += en;
-          pre->contacts++;
-          double v2 = towards * towards + 2.0 * en / mi;
-          if (v2 > pre->v_eq2)
-            pre->v_eq2 = v2;
+          note_wall_contact(pre, delta, ri, towards, en, mi);
         }
       }
       out->pre_wall_e += wall_e;
@@ -2720,10 +2735,7 @@ static const uint8_t *pair_skip_bits(sd_dem_scratch *s, const sd_dem_arrays *a, 
   const int32_t *frozen = a->frozen;
   for (size_t q = 0; q < np; q++) {
     size_t i = (size_t)a->pairs[q].i, j = (size_t)a->pairs[q].j;
-    unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
-    if (frozen)
-      sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
-    bits[q >> 3] |= (uint8_t)(sk << (q & 7u));
+    bits[q >> 3] |= (uint8_t)(pair_skipped(coast, frozen, i, j) << (q & 7u));
   }
   s->skip_pairs_version = a->pairs_version;
   s->skip_marks_version = a->marks_version;

@@ -100,9 +100,7 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
         }
         /* coasting: apart and not closing; both frozen: skipped, rows not read
          * (selects, not branches: the test is a coin toss in a freezing bed) */
-        unsigned sk = coast ? (coast[i] | coast[j]) != 0 : 0u;
-        if (frozen)
-          sk |= (unsigned)((frozen[i] != 0) & (frozen[j] != 0));
+        const unsigned sk = pair_skipped(coast, frozen, i, j);
         skip |= sk << l;
         pi[l] = sk ? zero_row : P + PK * i;
         pj[l] = sk ? zero_row : P + PK * j;
