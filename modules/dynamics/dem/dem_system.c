@@ -1261,7 +1261,7 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
     }
     /* coasting: apart and not closing; both frozen: skipped. Nothing to add,
      * and the rows are not read (the flags are in small arrays) */
-    int skip = (coast && (coast[i] | coast[j])) || (frozen && frozen[i] && frozen[j]);
+    int skip = (int)pair_skipped(coast, frozen, i, j);
     if (block_cost) /* for the threads' shares */
       tally_add(&tally, block_cost, i, j, side, skip);
     if (skip) {

@@ -130,6 +130,7 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
    * is noted where it can count (a superset of the rows note_wall_approach
    * keeps: approach_v only grows) */
   unsigned touch = 0;
+  FL_V overlap[3][2]; /* of the walls there are, for the walls' forces below */
   for (int ax = 0; ax < 3; ax++) {
     L.note[ax][0] = L.note[ax][1] = 0;
     if (!m->wall[ax])
@@ -139,6 +140,7 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
     FL(storeu)(L.speed[ax], vp[ax]);
     for (int side = 0; side < 2; side++) {
       FL_V delta = gap[side];
+      overlap[ax][side] = delta;
       FL(storeu)(L.overlap[ax][side], delta);
       FL_V towards = side == 0 ? FL(sub)(zero, vp[ax]) : vp[ax];
       touch |= FL_CMP(delta, zero, _CMP_GT_OQ);
@@ -183,9 +185,9 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
       if (!m->wall[ax])
         continue;
       for (int side = 0; side < 2; side++) {
-        const FL_V delta = FL(loadu)(L.overlap[ax][side]);
+        const FL_V delta = overlap[ax][side];
+        /* lanes_finish reads wall_e only in these lanes */
         const unsigned on = walled & FL_CMP(delta, zero, _CMP_GT_OQ);
-        FL(storeu)(L.wall_e[ax][side], zero);
         if (!on)
           continue;
         FL_V nv[3] = {zero, zero, zero}; /* from the particle towards the wall */
