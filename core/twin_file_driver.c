@@ -87,11 +87,32 @@ void sd_twin_force_mode(int mode) { force_mode = mode; }
 
 /* ---- errors ----------------------------------------------------------------- */
 
+/* While a file closes, errors are kept here instead of pushed: the close
+ * then reports success, because HDF5 1.10 keeps a file whose driver failed
+ * to close (or to truncate at its close) half torn down, and crashes in
+ * H5F__close_cb when it closes it again as the library shuts down at exit.
+ * The caller reads the reason with sd_twin_close_failure. */
+static int closing_quietly;
+static char close_failure[1200];
+
 /* Pushes msg onto HDF5's error stack (minor: H5E_CANTOPENFILE,
- * H5E_WRITEERROR, ...). */
+ * H5E_WRITEERROR, ...), or keeps the first of a close. */
 static void push_error(hid_t minor, const char *msg) {
+  if (closing_quietly) {
+    if (!close_failure[0])
+      snprintf(close_failure, sizeof close_failure, "%s", msg);
+    return;
+  }
   H5Epush2(H5E_DEFAULT, __FILE__, "twin file driver", __LINE__, H5E_ERR_CLS, H5E_VFL, minor, "%s",
            msg);
+}
+
+int sd_twin_close_failure(char *why, size_t len) {
+  int failed = close_failure[0] != '\0';
+  if (why && len)
+    snprintf(why, len, "%s", close_failure);
+  close_failure[0] = '\0';
+  return failed;
 }
 
 /* What failed on path, with errno's reason. */
@@ -329,12 +350,16 @@ fail:
   return NULL;
 }
 
+/* Always succeeds (see closing_quietly); a failure to commit or to close a
+ * twin is kept for sd_twin_close_failure. */
 static herr_t twin_close(H5FD_t *file) {
   twin_file *f = (twin_file *)file;
-  herr_t rc = f->broken || commit(f) == 0 ? 0 : -1; /* broken: NAME is the last flush */
+  closing_quietly = 1;
+  if (!f->broken) /* broken: NAME is the last flush */
+    (void)commit(f);
   for (int k = 0; k < 2; k++) {
     if (f->fd[k] >= 0 && close(f->fd[k]) != 0)
-      rc = -1;
+      push_errno(H5E_CLOSEERROR, "cannot close a twin of", f->name);
     if (f->twin_name[k])
       unlink(f->twin_name[k]); /* NAME keeps the committed twin */
   }
@@ -344,7 +369,8 @@ static herr_t twin_close(H5FD_t *file) {
   free(f->twin_name[1]);
   free(f->next_name);
   free(f);
-  return rc;
+  closing_quietly = 0;
+  return 0;
 }
 
 static int twin_cmp(const H5FD_t *a, const H5FD_t *b) {
@@ -428,21 +454,26 @@ static herr_t twin_write(H5FD_t *file, H5FD_mem_t type, hid_t dxpl, haddr_t addr
 
 static herr_t twin_flush(H5FD_t *file, hid_t dxpl, hbool_t closing) {
   (void)dxpl;
-  (void)closing;
-  return commit((twin_file *)file) == 0 ? 0 : -1;
+  if (!closing)
+    return commit((twin_file *)file) == 0 ? 0 : -1;
+  /* the flush of a close: twin_close commits (again) and keeps a failure */
+  return 0;
 }
 
 /* Sets the working file's length to the allocation, as sec2 does at a flush:
  * HDF5 refuses a file shorter than its superblock's end of allocation. */
 static herr_t twin_truncate(H5FD_t *file, hid_t dxpl, hbool_t closing) {
   (void)dxpl;
-  (void)closing;
   twin_file *f = (twin_file *)file;
   if (f->eoa == f->eof || f->broken)
-    return f->broken ? -1 : 0;
+    return f->broken && !closing ? -1 : 0;
   if (fault_event(0) == FAULT_FAIL || ftruncate(f->fd[f->cur], (off_t)f->eoa) != 0) {
+    /* at the close: kept for sd_twin_close_failure, as twin_close's own */
+    const int quiet = closing_quietly;
+    closing_quietly = quiet || closing;
     push_errno(H5E_TRUNCATED, "cannot set the length of", f->name);
-    return -1;
+    closing_quietly = quiet;
+    return closing ? 0 : -1;
   }
   f->eof = f->eoa;
   f->dirty = 1;

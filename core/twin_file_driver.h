@@ -59,6 +59,15 @@ int sd_twin_set_driver(hid_t fapl, sd_twin_mode mode);
  * creation of the file itself then fails with its own error. */
 sd_twin_mode sd_twin_choose_mode(const char *path, char *why, size_t why_len);
 
+/* Whether the last close of a twin file failed to commit its last writes
+ * (or to truncate or close a twin): 1 with the reason in why (len bytes), or
+ * 0; clears the reason. Such a close reports success to HDF5, which keeps a
+ * file whose driver failed to close half torn down and crashes when it
+ * closes it again as the library shuts down. NAME is then the file as at
+ * its last successful flush. Callers flush before they close, so that a
+ * failure to write is reported by the flush. */
+int sd_twin_close_failure(char *why, size_t len);
+
 /* Test hook. Counts file events of the driver (write, truncate, exchange,
  * link, rename, and each copy into the other twin) in this process. Arming
  * with n >= 0 makes event number n from now on go wrong as how says. n < 0

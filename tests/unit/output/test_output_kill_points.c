@@ -11,7 +11,8 @@
  * the file in place (what HDF5's sec2 driver does) must find kill points
  * that leave the file unreadable or inconsistent: this shows the sweep can
  * see the failure the twins prevent. Finally, a completed and an aborted run leave exactly
- * the files they promise (no twin left behind). */
+ * the files they promise (no twin left behind), and a writer whose file is
+ * removed under it reports it and exits cleanly. */
 #include "out_test_util.h"
 #include "output.h"
 #include "sd_test.h"
@@ -283,6 +284,63 @@ static void check_leftovers(void) {
   free(dir);
 }
 
+/* The output file removed under a writer that exchanges names: every flush
+ * from then on fails (there is no name to exchange with), and so does the
+ * commit of the close. The frame and the close must say so, naming the
+ * file, and the process must then shut HDF5 down without crashing: HDF5
+ * 1.10 keeps a file whose driver failed to close half torn down and closes
+ * it again in H5close (at exit), which crashed on the freed driver. */
+static void check_name_removed(void) {
+  static const char *fields[] = {"temperature"};
+  char *dir = tu_scratch_dir("output_removed");
+  char *path = tu_path(dir, "run.h5"), *partial = tu_path(dir, "run.h5.partial"), names[512];
+  char why[300];
+  if (sd_twin_choose_mode(path, why, sizeof why) != SD_TWIN_EXCHANGE) {
+    printf("removed output: skipped, names cannot be exchanged here (%s)\n", why);
+  } else {
+    pid_t pid = fork();
+    CHECK(pid >= 0);
+    if (pid == 0) {
+      sd_twin_force_mode(SD_TWIN_EXCHANGE);
+      sd_diag diag = {0};
+      sd_output *o = NULL;
+      if (sd_output_open(&o, path, NULL, 0, &diag) != 0)
+        _exit(10);
+      int rc[4] = {0, 0, 0, 0}; /* frames 0, 1, 2 and the close */
+      for (int k = 0; k < 3; k++) {
+        sd_particles p;
+        if (tu_hot_particles(&p, N_ROWS, (uint64_t)k) != 0)
+          _exit(13);
+        if (k == 2 && unlink(partial) != 0)
+          _exit(14);
+        rc[k] = sd_output_frame(o, k * 0.5, k, &p.set, fields, 1, &diag);
+        sd_particles_free(&p);
+      }
+      rc[3] = sd_output_close(o, 1, &diag);
+      if (rc[0] || rc[1] || !rc[2] || !rc[3])
+        _exit(20);
+      if (!diag.text || !strstr(diag.text, "run.h5.partial"))
+        _exit(21);
+      sd_diag_free(&diag);
+      H5close(); /* what exit does */
+      _exit(0);
+    }
+    int status = 0;
+    CHECK(waitpid(pid, &status, 0) == pid);
+    printf("removed output: the writer %s %d\n",
+           WIFEXITED(status) ? "exited with" : "died of signal",
+           WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
+    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    list_dir(dir, names, sizeof names);
+    printf("removed output: left %s\n", names);
+    CHECK(names[0] == '\0'); /* no twin left behind */
+  }
+  free(path);
+  free(partial);
+  tu_remove_dir(dir);
+  free(dir);
+}
+
 int main(void) {
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   static const char *mode_names[3] = {"in place", "exchange", "link"};
@@ -314,5 +372,6 @@ int main(void) {
   CHECK(sw[0][0].unreadable + sw[0][1].unreadable > 0);
   sd_twin_force_mode(-1);
   check_leftovers();
+  check_name_removed();
   return sd_test_finish("unit_output_kill_points");
 }
