@@ -265,12 +265,15 @@ static inline void rolling_torque(double mu_r, double r_star, double fn, const d
 /* Per-particle scratch rows of the step (PK doubles each, two cache lines): a
  * packed copy of what the pair loop reads for every listed pair, so that a
  * pair touches two lines per particle instead of one line in each of ten
- * arrays. The half-step velocity, which only contacts with history read,
- * fills the free slots (for the eight-pair loop; the scalar one reads the
- * fields); the half-step spin stays in the fields. */
+ * arrays. The half-step velocity and spin, which only contacts with history
+ * read, fill the free slots (for the eight- and four-pair loops; the scalar
+ * one reads the fields). Mass, material and the frozen flag, which only
+ * the scalar code reads, come from the fields: with the spin in the row the
+ * lanes need no gathers of it (six per group). */
 enum {
   PK = SD_DEM_ROW_DOUBLES,
-  PK_X = 0,                 /* x, y, z, r, mass, material, frozen, half-step vx */
+  PK_X = 0,                 /* x, y, z, r, half-step spin (3), half-step vx */
+  PK_W = 4,                 /* the half-step spin's first slot */
   PK_VP = 8,                /* predicted full-step velocity (3) and spin (3), half-step vy, vz */
   FK = SD_DEM_FORCE_DOUBLES /* per-particle force (3) and torque (3) accumulators */
 };
@@ -305,14 +308,12 @@ static inline double row_separation(const sd_dem_model *m, const double *pi, con
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
 }
 
-/* The constants of the pair of packed rows pi, pj, recomputed only when its
- * radii or materials differ from the last pair's. */
-static inline const contact_consts *memo_consts(const sd_dem_model *m, pair_memo *memo,
-                                                const double *pi, const double *pj) {
-  double ri = pi[3], rj = pj[3];
-  int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
+/* The constants of a pair of radii ri, rj and materials mi, mj, recomputed
+ * only when they differ from the last pair's. */
+static inline const contact_consts *memo_consts(const sd_dem_model *m, pair_memo *memo, double ri,
+                                                double rj, int32_t mi, int32_t mj) {
   if (!(ri == memo->ri && rj == memo->rj && mi == memo->mi && mj == memo->mj)) {
-    double mass_i = pi[4], mass_j = pj[4];
+    double mass_i = sd_dem_mass(m, ri, mi), mass_j = sd_dem_mass(m, rj, mj);
     contact_consts_set(m, &m->coef[mi * m->n_materials + mj], ri * rj / (ri + rj),
                        mass_i * mass_j / (mass_i + mass_j), &memo->k);
     memo->ri = ri;
@@ -428,7 +429,7 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
   double sep[3], d2 = row_separation(m, pi, pj, sep);
   double dx = sep[0], dy = sep[1], dz = sep[2];
   double ri = pi[3], rj = pj[3], rs = ri + rj;
-  if (pi[6] != 0.0 && pj[6] != 0.0)
+  if (a->frozen && a->frozen[i] && a->frozen[j])
     return 0; /* both frozen */
   if (d2 >= rs * rs || d2 == 0.0) {
     if (hx && d2 >= rs * rs)
@@ -437,8 +438,8 @@ static inline int pair_kernel(const sd_dem_model *m, const sd_dem_arrays *a, con
       note_approach(st, dx, dy, dz, d2, rs, pi + PK_VP, pj + PK_VP);
     return 0;
   }
-  int32_t mi = (int32_t)pi[5], mj = (int32_t)pj[5];
-  const contact_consts *k = memo_consts(m, memo, pi, pj);
+  int32_t mi = a->mat[i], mj = a->mat[j];
+  const contact_consts *k = memo_consts(m, memo, ri, rj, mi, mj);
   double d = sqrt(d2), inv = 1.0 / d;
   double nv[3] = {dx * inv, dy * inv, dz * inv};
   double delta = rs - d;
@@ -656,11 +657,11 @@ static inline double row_prepare(const sd_dem_model *m, const sd_dem_arrays *a, 
   pk[1] = a->y[i];
   pk[2] = a->z[i];
   pk[3] = ri;
-  pk[4] = mi;
-  pk[5] = (double)a->mat[i];
-  pk[6] = a->frozen && a->frozen[i] ? 1.0 : 0.0;
-  /* the half-step velocity (the last drift), which the eight-pair loop reads
-   * with the row for the springs' slip; the spin's stays in the fields */
+  /* the half-step velocity and spin (the last drift), which the eight- and
+   * four-pair loops read with the row for the springs' slip */
+  pk[PK_W] = a->wx ? a->wx[i] : 0.0;
+  pk[PK_W + 1] = a->wy ? a->wy[i] : 0.0;
+  pk[PK_W + 2] = a->wz ? a->wz[i] : 0.0;
   pk[7] = a->vx[i];
   pk[PK_VP + 6] = a->vy[i];
   pk[PK_VP + 7] = a->vz[i];
@@ -1318,7 +1319,7 @@ static size_t hertz_pairs(const sd_dem_model *m, sd_dem_arrays *a, const double 
       }
       continue;
     }
-    (void)memo_consts(m, &memo, pi, pj);
+    (void)memo_consts(m, &memo, ri, rj, a->mat[i], a->mat[j]);
     int k = b->n++;
     b->q[k] = q;
     b->side[k] = (unsigned char)side;
@@ -2018,9 +2019,6 @@ SD_V8 void v8_maskstore(double *p, unsigned bits, __m512d x) {
   _mm512_mask_storeu_pd(p, (__mmask8)bits, x);
 }
 SD_V8 unsigned v8_nonfinite(__m512d x) { return _mm512_fpclass_pd_mask(x, FPCLASS_NONFINITE); }
-SD_V8 __m512d v8_mat(const int32_t *mat) {
-  return _mm512_cvtepi32_pd(_mm256_loadu_si256((const void *)mat));
-}
 /* the rows in free flight (coast != 0), marked 1, and frozen (not flying) */
 SD_V8 void v8_flags(const sd_dem_arrays *a, size_t i0, int frozen_lanes, unsigned *flying,
                     unsigned *first, unsigned *still) {
@@ -2140,9 +2138,6 @@ SD_V4 void v4_maskstore(double *p, unsigned bits, __m256d x) {
   _mm256_maskstore_pd(p, _mm256_castpd_si256(lanes_of4(bits)), x);
 }
 SD_V4 unsigned v4_nonfinite(__m256d x) { return nonfinite4(x); }
-SD_V4 __m256d v4_mat(const int32_t *mat) {
-  return _mm256_cvtepi32_pd(_mm_loadu_si128((const void *)mat));
-}
 /* the rows in free flight (coast != 0), marked 1, and frozen (not flying) */
 SD_V4 void v4_flags(const sd_dem_arrays *a, size_t i0, int frozen_lanes, unsigned *flying,
                     unsigned *first, unsigned *still) {
@@ -2298,15 +2293,6 @@ compress_store8(double *p, __mmask8 keep, __m512d v) {
   _mm512_storeu_pd(p, _mm512_maskz_compress_pd(keep, v));
 }
 
-/* Row t of a block's half-step spins u: of row r, from the fields or from
- * its ghost (the packed row, then velocity and spin). */
-static inline void block_spin(double (*u)[CB], int t, const sd_dem_arrays *a, size_t r,
-                              const double *ghost) {
-  u[0][t] = ghost ? ghost[PK + 3] : a->wx[r];
-  u[1][t] = ghost ? ghost[PK + 4] : a->wy[r];
-  u[2][t] = ghost ? ghost[PK + 5] : a->wz[r];
-}
-
 /* An all-zero packed row: what a skipped lane reads (no contact, no approach) */
 static const _Alignas(64) double zero_row[PK];
 
@@ -2340,9 +2326,9 @@ SD_V8 void v8_compress_seq(size_t *p, unsigned keep, size_t first) {
 SD_V8 __m512d v8_maskload(unsigned bits, const double *p) {
   return _mm512_maskz_loadu_pd((__mmask8)bits, p);
 }
-/* lane l: base[idx[l]] */
-SD_V8 __m512d v8_gather(const double *base, const uint64_t *idx) {
-  return _mm512_i64gather_pd(_mm512_loadu_si512((const void *)idx), base, 8);
+/* lane l: mat[idx[l]], as a double */
+SD_V8 __m512d v8_mat_of(const int32_t *mat, const uint64_t *idx) {
+  return _mm512_cvtepi32_pd(_mm512_i64gather_epi32(_mm512_loadu_si512((const void *)idx), mat, 4));
 }
 /* the rows of the lanes of live from pairs p[0..8): ii[l], jj[l] (0 past
  * live) and their packed rows pi[l], pj[l] (zero_row in the lanes of skip
@@ -2451,9 +2437,10 @@ SD_V4 void v4_compress_seq(size_t *p, unsigned keep, size_t first) {
 SD_V4 __m256d v4_maskload(unsigned bits, const double *p) {
   return _mm256_maskload_pd(p, _mm256_castpd_si256(lanes_of4(bits)));
 }
-/* lane l: base[idx[l]] */
-SD_V4 __m256d v4_gather(const double *base, const uint64_t *idx) {
-  return _mm256_i64gather_pd(base, _mm256_loadu_si256((const void *)idx), 8);
+/* lane l: mat[idx[l]], as a double */
+SD_V4 __m256d v4_mat_of(const int32_t *mat, const uint64_t *idx) {
+  return _mm256_cvtepi32_pd(
+      _mm256_i64gather_epi32((const int *)mat, _mm256_loadu_si256((const void *)idx), 4));
 }
 /* as v8_pair_rows, for pairs p[0..4) */
 SD_V4 void v4_pair_rows(const slsdem_pair *p, unsigned live, unsigned skip, const double *P,
@@ -2626,13 +2613,13 @@ static void finish_rows(const finish_ctx *fc, size_t r0, size_t r1, chunk_sums *
       continue;
     }
     const double *pk = P + PK * i, *fk = F + FK * i;
-    if (pk[6] != 0.0) {
+    if (a->frozen && a->frozen[i]) {
       store_force(a, i, fk, rot);
       a->vx[i] = a->vy[i] = a->vz[i] = 0.0;
       if (rot)
         a->wx[i] = a->wy[i] = a->wz[i] = 0.0;
       if (energies)
-        sum->gpe -= pk[4] * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
+        sum->gpe -= in->m * (m->gravity[0] * pk[0] + m->gravity[1] * pk[1] + m->gravity[2] * pk[2]);
       out->pre_wall_e += particle_prepare(m, a, i, h, rot, P, F, &out->pre, &memo);
       continue;
     }

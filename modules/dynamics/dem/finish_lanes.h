@@ -4,7 +4,7 @@
  *   FL_BODY    the function's name, FL_TARGET its target attribute;
  *   FL_V       the vector of FL_LANES doubles, and FL(name) the width's
  *              primitives (set1, zero, add, sub, mul, div, sqrt, loadu,
- *              storeu, blend, maskstore, nonfinite, mat, flags, forces,
+ *              storeu, blend, maskstore, nonfinite, flags, forces,
  *              store_rows; FL_CMP(a, b, predicate): bits of the lanes where
  *              it holds);
  * masks are bits (bit k: lane k) for every width. It undefines them at its end.
@@ -151,16 +151,9 @@ FL_BODY(const sd_dem_model *m, sd_dem_arrays *a, size_t i0, double *P, double *F
       L.note[ax][side] = closing & (faster | (~far & all));
     }
   }
-  /* the packed rows: position, radius, mass, material, frozen flag, half-step
-   * vx; predicted velocity and spin, half-step vy, vz (as row_prepare) */
-  FL_V t0[8] = {p[0],
-                p[1],
-                p[2],
-                r,
-                mi,
-                FL(mat)(a->mat + i0),
-                frozen_lanes ? FL(blend)(still, zero, FL(set1)(1.0)) : zero,
-                v[0]};
+  /* the packed rows: position, radius, half-step spin and vx; predicted
+   * velocity and spin, half-step vy, vz (as row_prepare) */
+  FL_V t0[8] = {p[0], p[1], p[2], r, w[0], w[1], w[2], v[0]};
   FL_V t1[8] = {vp[0], vp[1], vp[2], vp[3], vp[4], vp[5], v[1], v[2]};
   /* the force rows: gravity, and the walls of a row on them (Hertz) as
    * row_prepare computes them, in lanes; a row in free flight that met a

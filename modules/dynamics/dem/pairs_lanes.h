@@ -3,7 +3,7 @@
  * after it has defined FL_PAIRS_BODY and FL_PAIRS (the names of the body and
  * of its specialisations), FL_TARGET, FL_LANES, FL_V and FL(name), the
  * width's primitives of finish_lanes.h and rows, min_image, compress,
- * compress_u64, compress_seq, maskload, gather, FL_CMP, FL_PAIRS_FLUSH (the
+ * compress_u64, compress_seq, maskload, mat_of, FL_CMP, FL_PAIRS_FLUSH (the
  * width's kernel and scatter, flush_lanes.h), FL_ROW and what flush_lanes.h
  * shares (group_rows, add_rows, note_maxima), the width's contact law
  * FL(law) (contact_law.h) and FL_DIRECT_MIN. Masks are bits. It undefines
@@ -74,11 +74,6 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
         const double *pa = P + PK * jn;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
-        if (rot && hist_on) {
-          __builtin_prefetch(a->wx + jn);
-          __builtin_prefetch(a->wy + jn);
-          __builtin_prefetch(a->wz + jn);
-        }
       }
     } else {
       for (int l = cnt; l < W; l++) { /* past the range: lanes that read a zero row */
@@ -122,8 +117,6 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
         }
       }
     }
-    /* lanes whose partner is a ghost: the shared ones read, when there are ghosts */
-    const unsigned ghosts = owned && sink->ghost ? shared & ~skip : 0u;
     skipped += (size_t)__builtin_popcount(skip);
     /* the springs of the lanes at one place: pairs [e, e + W), or in an
      * owner list, when the lanes are one thread's alone and their pairs
@@ -137,7 +130,7 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     const unsigned act = live & ~skip;
     if (!act)
       continue;
-    /* xi[c], xj[c]: x, y, z, r, mass, material, frozen, half-step vx of the rows i, j */
+    /* xi[c], xj[c]: x, y, z, r, half-step spin (3), half-step vx of the rows i, j */
     FL_V xi[8], xj[8];
     FL(rows)(pi, 0, xi);
     FL(rows)(pj, 0, xj);
@@ -195,10 +188,11 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     if (!touch)
       continue;
     /* the constants: the memo's for all (a monodisperse bed), else pair by pair */
-    const unsigned same = FL_CMP(xi[3], FL(set1)(memo.ri), _CMP_EQ_OQ) &
-                          FL_CMP(xj[3], FL(set1)(memo.rj), _CMP_EQ_OQ) &
-                          FL_CMP(xi[5], FL(set1)((double)memo.mi), _CMP_EQ_OQ) &
-                          FL_CMP(xj[5], FL(set1)((double)memo.mj), _CMP_EQ_OQ);
+    unsigned same =
+        FL_CMP(xi[3], FL(set1)(memo.ri), _CMP_EQ_OQ) & FL_CMP(xj[3], FL(set1)(memo.rj), _CMP_EQ_OQ);
+    if (m->n_materials > 1) /* one material: every pair's is the memo's */
+      same &= FL_CMP(FL(mat_of)(a->mat, ii), FL(set1)((double)memo.mi), _CMP_EQ_OQ) &
+              FL_CMP(FL(mat_of)(a->mat, jj), FL(set1)((double)memo.mj), _CMP_EQ_OQ);
     const int added = __builtin_popcount(touch);
     if (added >= FL_DIRECT_MIN && (same & touch) == touch && !shared && springs_run) {
       /* most lanes in contact, of the memo's constants, both sides, the
@@ -229,10 +223,9 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
         in[CL_IN_U] = FL(sub)(xi[7], xj[7]);
         in[CL_IN_U + 1] = FL(sub)(vi[6], vj[6]);
         in[CL_IN_U + 2] = FL(sub)(vi[7], vj[7]);
-        const double *w[3] = {a->wx, a->wy, a->wz};
-        for (int c = 0; c < 3; c++) {
-          in[CL_IN_UI + c] = rot ? FL(gather)(w[c], ii) : zero;
-          in[CL_IN_UJ + c] = rot ? FL(gather)(w[c], jj) : zero;
+        for (int c = 0; c < 3; c++) { /* the half-step spins, from the rows */
+          in[CL_IN_UI + c] = rot ? xi[4 + c] : zero;
+          in[CL_IN_UJ + c] = rot ? xj[4 + c] : zero;
         }
         in[CL_IN_H] = FL(maskload)(touch, a->hx + spring0);
         in[CL_IN_H + 1] = FL(maskload)(touch, a->hy + spring0);
@@ -292,7 +285,7 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
       int t = k;
       for (unsigned left = touch; left; left &= left - 1u, t++) {
         int l = __builtin_ctz(left);
-        (void)memo_consts(m, &memo, pi[l], pj[l]);
+        (void)memo_consts(m, &memo, pi[l][3], pj[l][3], a->mat[ii[l]], a->mat[jj[l]]);
         block_consts(b, t, &memo.k);
       }
     }
@@ -318,21 +311,16 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
       FL(compress)(b->hz + k, touch, FL(maskload)(live, a->hz + spring0));
     }
     if (hist_on) {
-      /* the half-step velocities from the rows (row_prepare), the spins from the fields */
+      /* the half-step velocities and spins from the rows (row_prepare; a
+       * partner's ghost is a copy of its row) */
       FL(compress)(b->u[0] + k, touch, FL(sub)(xi[7], xj[7]));
       FL(compress)(b->u[1] + k, touch, FL(sub)(vi[6], vj[6]));
       FL(compress)(b->u[2] + k, touch, FL(sub)(vi[7], vj[7]));
-      if (rot) {
-        int t = k;
-        for (unsigned left = touch; left; left &= left - 1u, t++) {
-          int l = __builtin_ctz(left);
-          size_t i = (size_t)ii[l], j = (size_t)jj[l];
-          /* a partner's half-step spin from its ghost (pack_ghosts) */
-          const unsigned from_ghost = owned ? (ghosts >> l & 1u) * sides[l] : 0u;
-          block_spin(b->ui, t, a, i, from_ghost == 2u ? pi[l] : NULL);
-          block_spin(b->uj, t, a, j, from_ghost == 1u ? pj[l] : NULL);
+      if (rot)
+        for (int c = 0; c < 3; c++) {
+          FL(compress)(b->ui[c] + k, touch, xi[4 + c]);
+          FL(compress)(b->uj[c] + k, touch, xj[4 + c]);
         }
-      }
     }
     b->n = k + added;
   }

@@ -9,7 +9,7 @@
  * baseline and the widest this CPU has are compared. With AVX-512 the pair
  * loop goes eight listed pairs at a time (hertz_pairs8) and the finishing
  * pass eight rows at a time (finish8_avx512): the bed is also run with
- * mixed radii (the pair constants lane by lane), and a granular gas over a
+ * mixed radii and mixed materials (the pair constants lane by lane), and a granular gas over a
  * floor has grains in free flight and frozen grains (the pairs to skip
  * read as bits made once per list and marks, and pair by pair). Compared: every
  * step's report (energies, extremes, counts, what the step proposal reads),
@@ -122,6 +122,24 @@ static void mix_radii(dem_world *w, uint64_t seed) {
   }
 }
 
+/* Mixed materials: a third of the grains, drawn at random, of a second
+ * material, stiffer and denser than the first, so that pairs of three
+ * kinds of constants follow each other in the list (the lanes take the
+ * materials from the field, not from the packed rows). */
+static void mix_materials(dem_world *w, uint64_t seed) {
+  w->mat[1] = w->mat[0];
+  w->mat[1].youngs *= 1.5;
+  w->mat[1].density *= 1.2;
+  w->model.n_materials = 2;
+  CHECK(world_prepare(w) == 0);
+  int32_t *mat = sd_particles_field(&w->p, "material")->data[0];
+  for (size_t i = 0; i < w->p.set.n; i++) {
+    slsdem_rng rng;
+    slsdem_rng_init(&rng, seed, 0, i);
+    mat[i] = slsdem_rng_u01(&rng) < 1.0 / 3.0 ? 1 : 0;
+  }
+}
+
 /* 300 steps of the colliding bed w at its stable step: every step's report
  * into t, then the state; the contact-steps summed. */
 static long long run_steps(dem_world *w, int energies, trace *t) {
@@ -143,13 +161,15 @@ static long long run_steps(dem_world *w, int energies, trace *t) {
   return contacts;
 }
 
-/* The colliding bed (mixed: mix_radii): every step's report, then the state
- * after 300 steps. */
+/* The colliding bed (mixed 1: mix_radii, 2: mix_materials): every step's
+ * report, then the state after 300 steps. */
 static trace run(int simd, int tangential, int clamp, int mixed, long long *contacts) {
   dem_world w;
   colliding_bed(&w, 24, 8, 25e-6, SD_DEM_HERTZ, tangential, 11);
-  if (mixed)
+  if (mixed == 1)
     mix_radii(&w, 12);
+  if (mixed == 2)
+    mix_materials(&w, 13);
   w.model.simd = simd;
   w.model.clamp = clamp;
   trace t = {NULL, 0, 0};
@@ -316,10 +336,10 @@ static int compare_landing(void) {
 
 int main(void) {
   int compared = compare_landing() + compare_owned();
-  /* the four kernels, and the mixed radii with the widest */
-  for (int variant = 0; variant < 5; variant++) {
+  /* the four kernels, and the mixed radii and materials with the widest */
+  for (int variant = 0; variant < 6; variant++) {
     const int tangential = variant < 4 ? variant < 2 : 1,
-              clamp = variant < 4 ? variant % 2 == 0 : 1, mixed = variant == 4;
+              clamp = variant < 4 ? variant % 2 == 0 : 1, mixed = variant < 4 ? 0 : variant - 3;
     {
       long long c0;
       trace base = run(SD_DEM_SIMD_BASELINE, tangential, clamp, mixed, &c0);
@@ -346,7 +366,7 @@ int main(void) {
       free(base.v);
     }
   }
-  /* auto at least, on any CPU: once for the landing, five times for the bed */
-  CHECK(compared >= 6);
+  /* auto at least, on any CPU: once for the landing, six times for the bed */
+  CHECK(compared >= 7);
   return sd_test_finish("validation_dynamics_simd");
 }
