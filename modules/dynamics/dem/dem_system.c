@@ -104,6 +104,8 @@ void sd_dem_scratch_free(sd_dem_scratch *s) {
   free(o->entry_slot);
   free(o->entry_pairs);
   free(o->ghost);
+  free(o->entry_skip);
+  free(o->block_count);
   free(s->acc_prev);
   free(s->acc_now);
   free(s->rate_prev);
@@ -2731,6 +2733,46 @@ static const uint8_t *pair_skip_bits(sd_dem_scratch *s, const sd_dem_arrays *a, 
   return bits;
 }
 
+/* The same for the threads' owner lists (sd_dem_owned.entry_skip, in entry
+ * order), with each owner block's count of its entries (1 for a pair whose
+ * rows are read, a quarter for a skip: tally_add's, summed exactly in any
+ * order) into o->block_count. NULL as pair_skip_bits, or out of memory.
+ * Why: the owner lists' loop tested the flags and counted its blocks pair
+ * by pair at every step. */
+static const uint8_t *entry_skip_bits(sd_dem_owned *o, const sd_dem_arrays *a, size_t breaks) {
+  const size_t ne = o->start[o->threads];
+  const size_t n_blocks = (o->n + ((size_t)1 << OWNER_SHIFT) - 1) >> OWNER_SHIFT;
+  if (breaks || a->marks_version == 0 || o->made == 0 || o->version == 0) {
+    o->skip_made = 0;
+    return NULL;
+  }
+  if (o->skip_made == o->made && o->skip_marks == a->marks_version)
+    return o->entry_skip;
+  o->skip_made = 0;
+  const size_t bytes = ne / 8 + 2; /* a loop reads two bytes from e / 8 */
+  if ((o->cap_entry_skip < bytes && room((void **)&o->entry_skip, bytes, 1)) ||
+      (o->cap_block_count < n_blocks && room((void **)&o->block_count, n_blocks, sizeof(double))))
+    return NULL; /* the marks are read and the blocks counted pair by pair */
+  if (o->cap_entry_skip < bytes)
+    o->cap_entry_skip = bytes;
+  if (o->cap_block_count < n_blocks)
+    o->cap_block_count = n_blocks;
+  uint8_t *bits = o->entry_skip;
+  memset(bits, 0, bytes);
+  for (size_t c = 0; c < n_blocks; c++)
+    o->block_count[c] = 0.0;
+  for (size_t e = 0; e < ne; e++) {
+    const size_t i = (size_t)o->entry_pairs[e].i, j = (size_t)o->entry_pairs[e].j;
+    const unsigned side = (unsigned)(o->entries[e] & 3u);
+    const unsigned sk = pair_skipped(a->coast, a->frozen, i, j);
+    bits[e >> 3] |= (uint8_t)(sk << (e & 7u));
+    o->block_count[((side & 1u) ? i : j) >> OWNER_SHIFT] += sk ? 0.25 : 1.0;
+  }
+  o->skip_made = o->made;
+  o->skip_marks = a->marks_version;
+  return bits;
+}
+
 int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, double dt, int energies,
                 sd_dem_report *rep) {
   size_t n = a->n, np = a->n_pairs;
@@ -2948,6 +2990,13 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
     /* ghosts packed by the last step for these very lists, over rows it
      * left as they are */
     const int ghosts_fresh = m->ghosts && reuse && ghosts_for != 0 && ghosts_for == o->made;
+    /* the vector loops' skips as bits and the blocks' counts made once per
+     * lists and marks (not with ghosts: their lanes are set up pair by pair) */
+    const uint8_t *entry_skip = NULL;
+#ifdef SD_DEM_DISPATCH
+    if ((kernel == contact_block_avx512 || kernel == contact_block_avx2) && !ghosts_fresh)
+      entry_skip = entry_skip_bits(o, a, breaks);
+#endif
 #pragma omp parallel num_threads(nthreads)
     {
       step_stats local;
@@ -2968,17 +3017,17 @@ int sd_dem_step(const sd_dem_model *m, sd_dem_arrays *a, sd_dem_scratch *s, doub
                           o->entry_slot,
                           o->entry_pairs,
                           energies,
-                          NULL};
+                          entry_skip};
         double *step_cost = o->block_step_cost;
         for (size_t c = o->bounds[t]; c < o->bounds[t + 1]; c++)
-          step_cost[c] = 0.0;
+          step_cost[c] = entry_skip ? o->block_count[c] : 0.0;
 #ifdef SD_DEM_DISPATCH
         if (kernel == contact_block_avx512)
           (void)hertz_pairs8(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, &b,
-                             &sink, &local, step_cost);
+                             &sink, &local, entry_skip ? NULL : step_cost);
         else if (kernel == contact_block_avx2)
           (void)hertz_pairs4(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot, &b,
-                             &sink, &local, step_cost);
+                             &sink, &local, entry_skip ? NULL : step_cost);
         else
 #endif
           (void)hertz_pairs(m, a, P, o->entries, o->start[t], o->start[t + 1], dt_hist, rot,

@@ -156,10 +156,19 @@ typedef struct sd_dem_owned {
    * step that continues the last one's rows with the same lists; the copies
    * are exact, so the results are the same bits. */
   size_t n_ghosts;
-  size_t *ghost_rows;   /* the row of each slot, in row order */
-  size_t *entry_slot;   /* per entry: its partner's slot (sides 1 and 2; unused for 3) */
-  double *ghost;        /* SD_DEM_GHOST_DOUBLES per slot: the packed row, velocity, spin */
-  uint64_t made;        /* lists made so far (a new split of one pair list counts) */
+  size_t *ghost_rows; /* the row of each slot, in row order */
+  size_t *entry_slot; /* per entry: its partner's slot (sides 1 and 2; unused for 3) */
+  double *ghost;      /* SD_DEM_GHOST_DOUBLES per slot: the packed row, velocity, spin */
+  uint64_t made;      /* lists made so far (a new split of one pair list counts) */
+  /* Which entries a step skips, as bits in entry order, and each owner
+   * block's count (pairs read 1, skips a quarter), made for the lists
+   * skip_made and the marks skip_marks (skip_made 0: none): both change
+   * only with them, so the eight- and four-pair loops set their lanes up
+   * in vectors and count nothing (entry_skip_bits in dem_system.c). */
+  uint8_t *entry_skip;
+  double *block_count;
+  uint64_t skip_made, skip_marks;
+  size_t cap_entry_skip, cap_block_count;
   uint64_t ghost_made;  /* the lists the last step packed ghosts for (0: none) */
   uint64_t ghost_steps; /* steps whose pair pass took the shared partners from ghosts */
   size_t cap_entries, cap_defer, cap_threads, cap_blocks, cap_ghosts;

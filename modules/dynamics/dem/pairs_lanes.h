@@ -75,6 +75,25 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
       }
+    } else if (owned && sink->skip_bits) {
+      /* an owner list with its skips as bits (and no ghosts): the rows in
+       * vectors from the entries' pairs, each lane's pair and side from its
+       * entry; the blocks were counted with the bits (entry_skip_bits) */
+      const uint8_t *sb = sink->skip_bits + (e >> 3);
+      skip = ((unsigned)sb[0] | (unsigned)sb[1] << 8) >> (e & 7u) & live;
+      FL(pair_rows)(sink->entry_pairs + e, live, skip, P, pi, pj, ii, jj);
+      for (int l = 0; l < W; l++) {
+        const uint64_t v = l < cnt ? list[e + (size_t)l] : 3u; /* past the range: side 3 */
+        qq[l] = v >> 2;
+        sides[l] = (unsigned char)(v & 3u);
+        shared |= (unsigned)((v & 3u) != 3u) << l;
+      }
+      const size_t ahead = e + PREFETCH_AHEAD;
+      for (size_t el = ahead; el < ahead + (size_t)cnt && el < q1; el++) {
+        const double *pa = P + PK * (size_t)sink->entry_pairs[el].j;
+        __builtin_prefetch(pa);
+        __builtin_prefetch(pa + 8);
+      }
     } else {
       for (int l = cnt; l < W; l++) { /* past the range: lanes that read a zero row */
         pi[l] = pj[l] = zero_row;

@@ -16,7 +16,10 @@
  * then the state and the tangential springs. And the same on two threads
  * that own their rows (the eight-pair loop over each thread's list, with
  * the partners it shares read from their ghosts); there the pair counts of
- * the threads' next split are also checked. */
+ * the threads' next split are also checked. And a cloud falling on a bed of
+ * 8784 grains on two threads that own their rows, with grains in free
+ * flight and frozen grains (the owner lists' skips as bits and their
+ * blocks' counts made once per lists and marks, and pair by pair). */
 #include "../dynamics_common/dem_harness.h"
 #include "sd_test.h"
 #include <slsdem/random.h>
@@ -184,21 +187,55 @@ static trace run(int simd, int tangential, int clamp, int mixed, long long *cont
  * depth) and the energies taken at every step. Every step's report, the
  * state after 600 steps and the frozen count; the row-steps in free flight
  * and the frozen count also apart. */
-static trace run_landing(int simd, int marks_versioned, long long *coasting, size_t *frozen) {
+static trace run_landing(int simd, int marks_versioned, int big, int threads, long long *coasting,
+                         size_t *frozen, int *bit_steps) {
   const double r = 25e-6;
-  const int nx = 12, nz = 10;
-  double lo[3], hi[3];
-  cloud_box(nx, nz, r, lo, hi);
-  slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_WALL};
+  const int nx = 12, nz = 10, energies = !big;
   dem_world w;
-  world_init(&w, lo, hi, b, -9.81, SD_DEM_HERTZ, 1, 0, 1);
-  w.mat[0].friction = 0.5;
-  world_prepare(&w);
+  if (big) {
+    /* 8784 grains, no energies: two threads own their rows (from 8193
+     * grains and pairs on, in steps without energies). A bed as
+     * colliding_bed's, 24 x 24 x 13, and 18 x 18 x 4 grains at rest on a
+     * looser lattice above it, which fly free until they near it */
+    const double a = 1.995 * r, c = 2.6 * r, top = r * 1.001 + 12 * a + r;
+    double lo[3] = {0, 0, 0}, hi[3] = {24 * a, 24 * a, 21 * a};
+    slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC,
+                            SLSDEM_BOUNDARY_WALL};
+    world_init(&w, lo, hi, b, -9.81, SD_DEM_HERTZ, 1, 0, 1);
+    w.mat[0].friction = 0.5;
+    world_prepare(&w);
+    for (int k = 0; k < 13; k++)
+      for (int j = 0; j < 24; j++)
+        for (int i = 0; i < 24; i++)
+          world_add(&w, (i + 0.5) * a, (j + 0.5) * a, r * 1.001 + k * a, r, 0);
+    double *v[3] = {world_real(&w, "velocity", 0), world_real(&w, "velocity", 1),
+                    world_real(&w, "velocity", 2)};
+    for (size_t i = 0; i < w.p.set.n; i++) {
+      slsdem_rng rng;
+      slsdem_rng_init(&rng, 7, 0, i);
+      for (int d = 0; d < 3; d++)
+        v[d][i] = 0.05 * (2.0 * slsdem_rng_u01(&rng) - 1.0);
+    }
+    for (int k = 0; k < 4; k++)
+      for (int j = 0; j < 18; j++)
+        for (int i = 0; i < 18; i++)
+          world_add(&w, (i + 0.5) * c, (j + 0.5) * c, top + 1.6 * r + k * c, r, 0);
+  } else {
+    double lo[3], hi[3];
+    cloud_box(nx, nz, r, lo, hi);
+    slsdem_boundary b[3] = {SLSDEM_BOUNDARY_PERIODIC, SLSDEM_BOUNDARY_PERIODIC,
+                            SLSDEM_BOUNDARY_WALL};
+    world_init(&w, lo, hi, b, -9.81, SD_DEM_HERTZ, 1, 0, 1);
+    w.mat[0].friction = 0.5;
+    world_prepare(&w);
+  }
   w.model.simd = simd;
   w.continuous = 1;
   w.coast = 1;
   w.no_marks_version = !marks_versioned;
-  cloud_fill(&w, nx, nz, r, CLOUD_GAS);
+  w.model.threads = threads;
+  if (!big)
+    cloud_fill(&w, nx, nz, r, CLOUD_GAS);
   sd_dem_arrays arr;
   world_arrays(&w, &arr);
   double dt = sd_dem_stable_dt(&w.model, &arr, 1.0, 0.02, 0.2);
@@ -206,15 +243,37 @@ static trace run_landing(int simd, int marks_versioned, long long *coasting, siz
   memset(&rep, 0, sizeof rep);
   trace t = {NULL, 0, 0};
   *frozen = 0;
+  *bit_steps = 0;
+  const sd_dem_owned *o = &w.scratch.owned;
   for (int s = 0; s < 600; s++) {
-    if (world_step(&w, dt, 1, &rep) != 0) {
+    if (world_step(&w, dt, energies, &rep) != 0) {
       CHECK(!"a step failed");
       break;
     }
     trace_report(&t, &rep);
+    /* an owner lists' step with the skips as bits: its blocks' counts are
+     * those of the lists and the marks, 1 per entry read, 1/4 per skip */
+    if (threads > 1 && o->skip_made != 0 && o->skip_made == o->made) {
+      world_arrays(&w, &arr);
+      const size_t n_blocks = o->bounds[o->threads];
+      double *count = calloc(n_blocks, sizeof *count);
+      for (size_t e = 0; count && e < o->start[o->threads]; e++) {
+        size_t q = (size_t)(o->entries[e] >> 2), i = (size_t)arr.pairs[q].i,
+               j = (size_t)arr.pairs[q].j;
+        int skip = (arr.coast && (arr.coast[i] | arr.coast[j])) ||
+                   (arr.frozen && arr.frozen[i] && arr.frozen[j]);
+        count[((o->entries[e] & 1u) ? i : j) >> SD_DEM_OWNER_SHIFT] += skip ? 0.25 : 1.0;
+      }
+      size_t wrong = 0;
+      for (size_t c = 0; count && c < n_blocks; c++)
+        wrong += count[c] != o->block_step_cost[c];
+      CHECK(count && wrong == 0);
+      free(count);
+      ++*bit_steps;
+    }
     if (s % 100 == 99) {
       world_arrays(&w, &arr);
-      *frozen = sd_dem_update_frozen(&w.model, &arr, -2 * r, 4 * r, 1.0, 1e6);
+      *frozen = sd_dem_update_frozen(&w.model, &arr, -2 * r, 4 * r, big ? 0.03 : 1.0, 1e6);
       trace_add(&t, (double)*frozen);
       w.rows_changed = 1; /* the kernel prepares its rows anew */
     }
@@ -305,32 +364,43 @@ static int compare_owned(void) {
   return compared;
 }
 
+/* The landing scenes against one thread's scalar loop: the gas on a floor
+ * on one thread, and the cloud falling on a bed on two threads that own
+ * their rows; the skips read from bits made once per list and marks, and
+ * from the marks pair by pair. */
 static int compare_landing(void) {
-  size_t f0;
-  long long c0;
-  trace base = run_landing(SD_DEM_SIMD_BASELINE, 1, &c0, &f0);
-  CHECK(c0 > 0 && f0 > 0); /* the scene has both kinds of rows */
   int compared = 0;
-  for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
-    if (simd == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(simd))
-      continue;
-    /* the skips read from bits made once per list and marks, and from the
-     * marks pair by pair */
-    for (int versioned = 1; versioned >= 0; versioned--) {
-      size_t f;
-      long long c;
-      trace t = run_landing(simd, versioned, &c, &f);
-      CHECK(c == c0 && f == f0);
-      size_t differ = trace_differ(&base, &t);
-      printf("gas on a floor: %s, skips %s, against baseline: %zu of %zu values differ (%lld "
-             "row-steps in free flight, %zu frozen)\n",
-             simd_names[simd], versioned ? "as bits" : "pair by pair", differ, base.n, c, f);
-      CHECK(differ == 0);
-      compared++;
-      free(t.v);
+  for (int big = 0; big <= 1; big++) {
+    size_t f0;
+    long long c0;
+    int bits;
+    trace base = run_landing(SD_DEM_SIMD_BASELINE, 1, big, 1, &c0, &f0, &bits);
+    CHECK(c0 > 0 && f0 > 0); /* the scene has both kinds of rows */
+    for (int simd = SD_DEM_SIMD_AUTO; simd <= SD_DEM_SIMD_AVX512; simd++) {
+      if (simd == SD_DEM_SIMD_BASELINE || !sd_dem_simd_supported(simd))
+        continue;
+      for (int versioned = 1; versioned >= 0; versioned--) {
+        size_t f;
+        long long c;
+        trace t = run_landing(simd, versioned, big, big ? 2 : 1, &c, &f, &bits);
+        CHECK(c == c0 && f == f0);
+        if (big) /* the owner lists' bits only when the marks have versions */
+          CHECK(versioned ? bits > 300 : bits == 0);
+        size_t differ = trace_differ(&base, &t);
+        printf("%s: %s, skips %s, against one thread's baseline: %zu of %zu values differ (%lld "
+               "row-steps in free flight, %zu frozen, %d steps with the owner lists' skips as "
+               "bits)\n",
+               big ? "a cloud falling on a bed, 8784 grains, two threads owning their rows"
+                   : "gas on a floor",
+               simd_names[simd], versioned ? "as bits" : "pair by pair", differ, base.n, c, f,
+               bits);
+        CHECK(differ == 0);
+        compared++;
+        free(t.v);
+      }
     }
+    free(base.v);
   }
-  free(base.v);
   return compared;
 }
 
