@@ -60,37 +60,28 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
     unsigned char sides[W];
     unsigned skip = 0;
     unsigned shared = 0; /* lanes of a pair shared with another thread */
-    if (!owned && (sink->skip_bits || (!coast && !frozen))) {
-      /* one thread's list with the skips as bits (or none): the rows of
-       * the lanes in vectors, the prefetches as the loop below makes them */
+    if (sink->skip_bits || (!owned && !coast && !frozen)) {
+      /* the skips as bits (or none, one thread's list): the rows of the
+       * lanes in vectors, the prefetches as the loop below makes them; an
+       * owner list (no ghosts) takes its pairs' rows in entry order, each
+       * lane's pair and side from its entry, its blocks counted with the
+       * bits (entry_skip_bits) */
+      const slsdem_pair *rows = owned ? sink->entry_pairs : a->pairs;
       if (sink->skip_bits) {
         const uint8_t *sb = sink->skip_bits + (e >> 3);
         skip = ((unsigned)sb[0] | (unsigned)sb[1] << 8) >> (e & 7u) & live;
       }
-      FL(pair_rows)(a->pairs + e, live, skip, P, pi, pj, ii, jj);
+      FL(pair_rows)(rows + e, live, skip, P, pi, pj, ii, jj);
+      if (owned)
+        for (int l = 0; l < W; l++) {
+          const uint64_t v = l < cnt ? list[e + (size_t)l] : 3u; /* past the range: side 3 */
+          qq[l] = v >> 2;
+          sides[l] = (unsigned char)(v & 3u);
+          shared |= (unsigned)((v & 3u) != 3u) << l;
+        }
       const size_t ahead = e + PREFETCH_AHEAD;
       for (size_t el = ahead; el < ahead + (size_t)cnt && el < q1; el++) {
-        const size_t jn = (size_t)a->pairs[el].j;
-        const double *pa = P + PK * jn;
-        __builtin_prefetch(pa);
-        __builtin_prefetch(pa + 8);
-      }
-    } else if (owned && sink->skip_bits) {
-      /* an owner list with its skips as bits (and no ghosts): the rows in
-       * vectors from the entries' pairs, each lane's pair and side from its
-       * entry; the blocks were counted with the bits (entry_skip_bits) */
-      const uint8_t *sb = sink->skip_bits + (e >> 3);
-      skip = ((unsigned)sb[0] | (unsigned)sb[1] << 8) >> (e & 7u) & live;
-      FL(pair_rows)(sink->entry_pairs + e, live, skip, P, pi, pj, ii, jj);
-      for (int l = 0; l < W; l++) {
-        const uint64_t v = l < cnt ? list[e + (size_t)l] : 3u; /* past the range: side 3 */
-        qq[l] = v >> 2;
-        sides[l] = (unsigned char)(v & 3u);
-        shared |= (unsigned)((v & 3u) != 3u) << l;
-      }
-      const size_t ahead = e + PREFETCH_AHEAD;
-      for (size_t el = ahead; el < ahead + (size_t)cnt && el < q1; el++) {
-        const double *pa = P + PK * (size_t)sink->entry_pairs[el].j;
+        const double *pa = P + PK * (size_t)rows[el].j;
         __builtin_prefetch(pa);
         __builtin_prefetch(pa + 8);
       }
