@@ -227,17 +227,8 @@ int sd_checkpoint_write(const char *path, double time, int64_t step, int64_t nex
     stage("flushed");
   if (bad)
     sd_h5_error(diag, tmp, NULL, "cannot write %s to the checkpoint", failed);
-  const int closed = H5Fclose(file);
-  char why_close[1200];
-  const int commit_failed = sd_twin_close_failure(why_close, sizeof why_close);
-  if ((closed < 0 || commit_failed) && !bad) {
-    if (closed < 0)
-      sd_h5_error(diag, tmp, NULL, "cannot close the checkpoint file");
-    else
-      sd_diag_error(diag, (sd_mark){tmp, 0, 0}, why_close, NULL,
-                    "cannot close the checkpoint file");
+  if (sd_h5_close_twin(&file, diag, !bad, tmp, "the checkpoint file"))
     bad = 1;
-  }
   int rc = 0;
   if (bad) {
     unlink(tmp);

@@ -1,6 +1,9 @@
 /* HDF5 helpers: quiet error stack, errors into sd_diag, typed attributes. */
 #include "h5util.h"
 
+#include "twin_file_driver.h"
+#include <slsdem/errors.h>
+
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -254,4 +257,20 @@ done:
 
 int sd_h5_name_ok(const char *name) {
   return name && name[0] && !strchr(name, '/') && strcmp(name, ".") != 0;
+}
+
+int sd_h5_close_twin(hid_t *file, sd_diag *diag, int report, const char *path, const char *what) {
+  const int closed = *file >= 0 ? H5Fclose(*file) : 0;
+  *file = H5I_INVALID_HID;
+  char why[1200];
+  const int commit_failed = sd_twin_close_failure(why, sizeof why);
+  if (closed >= 0 && !commit_failed)
+    return 0;
+  if (report && closed < 0)
+    sd_h5_error(diag, path, NULL, "cannot close %s", what);
+  else if (report)
+    sd_diag_error(diag, (sd_mark){path, 0, 0}, why, NULL, "cannot close %s", what);
+  else
+    sd_h5_clear();
+  return SLSDEM_ERR_IO;
 }

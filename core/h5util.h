@@ -31,6 +31,13 @@ void sd_h5_clear(void);
 void sd_h5_error(sd_diag *diag, const char *file, const char *hint, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 
+/* Closes a file written by the twin file driver and sets it to
+ * H5I_INVALID_HID: 0, or SLSDEM_ERR_IO when HDF5's close or the driver's
+ * commit at the close failed (sd_twin_close_failure), with "FILE: error:
+ * cannot close WHAT" appended to diag when report is set. Either way the
+ * driver's kept reason is cleared. */
+int sd_h5_close_twin(hid_t *file, sd_diag *diag, int report, const char *path, const char *what);
+
 /* Closes any valid id of any kind (file, group, dataset, space, type, attribute,
  * property list) and sets it to H5I_INVALID_HID. */
 void sd_h5_close(hid_t *id);

@@ -781,17 +781,9 @@ int sd_output_close(sd_output *o, int completed, sd_diag *diag) {
     sd_h5_error(diag, o->partial, NULL, "cannot flush the output file");
     rc = SLSDEM_ERR_IO;
   }
-  const int closed = H5Fclose(o->file);
+  const int closed = sd_h5_close_twin(&o->file, diag, !rc, o->partial, "the output file");
+  rc = rc ? rc : closed;
   char why[1200];
-  const int commit_failed = sd_twin_close_failure(why, sizeof why);
-  if ((closed < 0 || commit_failed) && !rc) {
-    if (closed < 0)
-      sd_h5_error(diag, o->partial, NULL, "cannot close the output file");
-    else
-      sd_diag_error(diag, (sd_mark){o->partial, 0, 0}, why, NULL, "cannot close the output file");
-    rc = SLSDEM_ERR_IO;
-  }
-  o->file = H5I_INVALID_HID;
   if (!rc && completed) {
     rc = sd_atomic_commit(o->partial, o->path, why, sizeof why);
     if (rc)
@@ -818,10 +810,7 @@ void sd_output_abort(sd_output *o) {
     sd_h5_close(&o->ser[k].time);
     sd_h5_close(&o->ser[k].value);
   }
-  if (o->file >= 0)
-    H5Fclose(o->file);
-  o->file = H5I_INVALID_HID;
-  (void)sd_twin_close_failure(NULL, 0); /* the file is removed below */
+  (void)sd_h5_close_twin(&o->file, NULL, 0, o->partial, "the output file"); /* removed below */
   sd_h5_clear();
   unlink(o->partial);
   if (o->xdmf_path) {
