@@ -70,6 +70,10 @@ FL_PAIRS_BODY(const sd_dem_model *m, sd_dem_arrays *a, const double *P, const ui
       if (sink->skip_bits) {
         const uint8_t *sb = sink->skip_bits + (e >> 3);
         skip = ((unsigned)sb[0] | (unsigned)sb[1] << 8) >> (e & 7u) & live;
+        if (skip == live) { /* all skipped (a frozen deep bed, grains in free flight) */
+          skipped += (size_t)cnt;
+          continue;
+        }
       }
       FL(pair_rows)(rows + e, live, skip, P, pi, pj, ii, jj);
       if (owned)
