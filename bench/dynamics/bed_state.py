@@ -37,6 +37,7 @@ with h5py.File(path, "r") as f:
 skin = float(sys.argv[4]) if len(sys.argv) > 4 else 0.1 * r.min()
 n = len(r)
 contacts = listed = 0
+overlaps = []  # of the touching pairs (each twice), over the sum of their radii
 touch = x[:, 2] - r <= 0.0  # on the floor
 for i0 in range(0, n, 512):  # all pairs, in chunks (minimum image in x and y)
     d = x[i0:i0 + 512, None, :] - x[None, :, :]
@@ -46,6 +47,8 @@ for i0 in range(0, n, 512):  # all pairs, in chunks (minimum image in x and y)
     own = np.arange(i0, min(i0 + 512, n))
     gap[own - i0, own] = np.inf
     contacts += int((gap < 0).sum())
+    rs = r[i0:i0 + 512, None] + r[None, :]
+    overlaps.append((-gap / rs)[gap < 0])
     touch[i0:i0 + 512] |= (gap <= 0).any(axis=1)
     listed += int((gap < skin).sum())
 s = np.sqrt((v * v).sum(axis=1))
@@ -53,6 +56,11 @@ q = np.quantile(s, [0.5, 0.9, 0.99])
 print("t = %.4g s, %d grains: %.2f contacts and %.2f partners within the skin (%.3g m) per grain; "
       "speed median %.2e, 90 %% %.2e, 99 %% %.2e, max %.2e m/s"
       % (t, n, contacts / n, listed / n, skin, q[0], q[1], q[2], s.max()))
+overlaps = np.concatenate(overlaps)
+if len(overlaps):
+    q = np.quantile(overlaps, [0.5, 0.99])
+    print("overlap of the touching pairs over their diameter: median %.2e, 99 %% %.2e, max %.2e"
+          % (q[0], q[1], overlaps.max()))
 if force is not None and "pairs" in f_pairs:
     # the checkpoint's pair list in its order: how often its test for contact changes its
     # outcome from one listed pair to the next (the core lists the touching pairs first)
