@@ -36,15 +36,11 @@ for f in $fractions; do
       --set modules.dynamics.dem.dt_fraction="$f" --set outputs.file=o.h5 \
       --set outputs.checkpoint.file=ck.h5 --set outputs.checkpoint.every="$t_end" \
       $extra --metrics-tsv m.tsv > out.txt)
-    /usr/bin/python3 "$here/bed_state.py" "$d/ck.h5" 2e-3 2e-3 > "$d/state.txt"
+    state=$(/usr/bin/python3 "$here/bed_state.py" --row "$d/ck.h5" 2e-3 2e-3)
     awk -v f="$f" -v s="$seed" -v steps="$(metric "$d/m.tsv" dynamics.dem.steps)" \
-      -v cpu="$(cat "$d/time.txt")" '
-      /^t = / { for (i = 1; i <= NF; i++) { if ($i == "contacts") c = $(i - 1)
-                                             if ($i == "median" && $(i - 1) == "speed") v = $(i + 1) } }
-      /^net force/ { for (i = 1; i <= NF; i++) if ($i == "median") m = $(i + 1); sub(",", "", m) }
-      /^packing/ { for (i = 1; i <= NF; i++) if ($i == "surface)") p = $(i + 1); sub(";", "", p) }
-      END { sub(",", "", v); printf "%-11s %-5s %10d %9.1f %9s %9s %11s %12s\n", f, s, steps, cpu, p, c, v, m }' \
-      "$d/state.txt"
+      -v cpu="$(cat "$d/time.txt")" -v st="$state" 'BEGIN {
+      split(st, b, " ") # phi, contacts, speed, force, overlaps
+      printf "%-11s %-5s %10d %9.1f %9s %9s %11s %12s\n", f, s, steps, cpu, b[1], b[2], b[3], b[4] }'
     if [ -n "${STUDY_KEEP:-}" ]; then
       mkdir -p "$STUDY_KEEP"
       cp "$d/ck.h5" "$STUDY_KEEP/ck_${f}_s$seed.h5"

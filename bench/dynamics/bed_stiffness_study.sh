@@ -34,12 +34,7 @@ pin=""
 [ -n "${CPU:-}" ] && pin="taskset -c $CPU"
 metric() { awk -F'\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
 state() { # bulk packing, contacts per grain, overlap median and max
-  /usr/bin/python3 "$here/bed_state.py" "$1" 2e-3 2e-3 | awk '
-    /^t = / { for (i = 1; i <= NF; i++) if ($i == "contacts") c = $(i - 1) }
-    /^overlap/ { for (i = 1; i <= NF; i++) { if ($i == "median") om = $(i + 1); if ($i == "max") ox = $(i + 1) }
-                 sub(",", "", om) }
-    /^packing/ { for (i = 1; i <= NF; i++) if ($i == "surface)") p = $(i + 1); sub(";", "", p) }
-    END { print p, c, (om == "" ? "-" : om), (ox == "" ? "-" : ox) }'
+  /usr/bin/python3 "$here/bed_state.py" --row "$1" 2e-3 2e-3 | awk '{ print $1, $2, $5, $6 }'
 }
 settled() { # the first series time after the kinetic energy's peak that meets the test
   /usr/bin/python3 -c '
